@@ -401,15 +401,42 @@ class CasingInput(_Section):
 
 
 class OilInput(_Section):
-    """Properties of the oil at the operating temperature (section ``[oil]``)."""
+    """Properties of the oil (section ``[oil]``).
 
-    density: Annotated[float, _quantity("kg/m^3"), _within(0.0)] = Field(
-        description="Density rho [kg/m^3]; > 0.")
-    viscosity: Annotated[float, _quantity("Pa*s"), _within(0.0)] = Field(
-        description="Dynamic viscosity mu [Pa s]; > 0.")
-    bulk_modulus: _PositivePressure = Field(description="Bulk modulus K [Pa]; > 0.")
+    ``model = "constant"`` (default): the values given hold at the operating temperature, the
+    bulk modulus is constant and the viscosity rises with pressure by ``pressure_viscosity``
+    (Barus). A named model (``"VG32"``, ``"VG46"``, ``"ATF"``) computes density, bulk modulus
+    (Tait) and viscosity (ASTM D341 + Barus) from the temperature; the three values must then
+    not be given (gearpump.fluid.oil).
+    """
+
+    model: Literal["constant", "VG32", "VG46", "ATF"] = Field(
+        "constant", description='Oil property model: "constant", "VG32", "VG46" or "ATF".')
+    density: Annotated[float, _quantity("kg/m^3"), _within(0.0)] | None = Field(
+        None, description="Density rho [kg/m^3]; > 0 (constant model).")
+    viscosity: Annotated[float, _quantity("Pa*s"), _within(0.0)] | None = Field(
+        None, description="Dynamic viscosity mu [Pa s]; > 0 (constant model).")
+    bulk_modulus: _PositivePressure | None = Field(
+        None, description="Bulk modulus K [Pa]; > 0 (constant model).")
+    pressure_viscosity: Annotated[float, _quantity("1/Pa"), _within(0.0, low_inclusive=True)] | None = Field(
+        None, description="Barus pressure-viscosity coefficient alpha [1/Pa]; >= 0; default 0 "
+                          "for the constant model, the oil's value for a named model.")
     vapour_pressure: Annotated[float, _quantity("Pa"), _within(0.0, low_inclusive=True)] = Field(
         2000.0, description="Vapour pressure p_v (absolute) [Pa]; >= 0.")
+
+    @model_validator(mode="after")
+    def _values_for_model(self) -> "OilInput":
+        given = [k for k in ("density", "viscosity", "bulk_modulus") if getattr(self, k) is not None]
+        if self.model == "constant":
+            for key in ("density", "viscosity", "bulk_modulus"):
+                if getattr(self, key) is None:
+                    hint = field_hint(("oil", key))
+                    raise RuleViolation(f"required key is missing: {hint} "
+                                        '(or name an oil model, e.g. model = "VG46")', key)
+        elif given:
+            raise RuleViolation(f'not allowed with model = "{self.model}": the model computes it '
+                                "from the temperature", given[0])
+        return self
 
 
 class OperatingInput(_Section):
@@ -460,6 +487,7 @@ class PumpInfo(_Section):
 
 
 from gearpump.config.dynamics_schema import DynamicsInput  # noqa: E402  (uses the helpers above)
+from gearpump.config.lp_schema import LPInput  # noqa: E402
 
 
 class PumpInput(_Section):
@@ -476,6 +504,7 @@ class PumpInput(_Section):
         default_factory=KinematicsSettings, description="Numerical settings.")
     dynamics: DynamicsInput = Field(
         default_factory=DynamicsInput, description="Chapter 2 dynamic model.")
+    lp: LPInput = Field(default_factory=LPInput, description="Chapter 3 lumped-parameter model.")
     source: str = Field("<dict>", description='Pump-file path, or "<dict>".')
 
     @classmethod

@@ -1,0 +1,62 @@
+"""Pump-file section ``[lp]``: settings of the Chapter 3 lumped-parameter fluid model.
+
+Frozen SI values, like the rest of :mod:`gearpump.config.schema`. The defaults and their
+sources are listed in docs/lp-model.md.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from gearpump.config.schema import _Count, _PlainNumber, _quantity, _Section, _within
+
+_Volume = Annotated[float, _quantity("m^3"), _within(0.0)]
+_Coefficient = Annotated[_PlainNumber, _within(0.0, 1.0, high_inclusive=True)]
+
+
+class DischargeCoefficients(_Section):
+    """Orifice discharge coefficients C_d per connection type (table ``[lp.discharge_coefficients]``)."""
+
+    port: _Coefficient = Field(0.7, description="Tooth space to inlet/outlet port [-].")
+    groove: _Coefficient = Field(0.7, description="Tooth space to a relief or lateral groove [-].")
+    mesh: _Coefficient = Field(0.6, description="Between tooth spaces in the mesh (throats) [-].")
+    line: _Coefficient = Field(0.8, description="Outlet chamber to the delivery line [-].")
+    load: _Coefficient = Field(0.65, description="Load orifice at the end of the line [-].")
+
+
+class LPInput(_Section):
+    """Lumped-parameter fluid model (section ``[lp]``)."""
+
+    outlet_volume: _Volume | None = Field(
+        None, description="Outlet chamber volume [m^3]; default 10 x the displacement per rev.")
+    delivery: Literal["orifice", "pressure"] = Field(
+        "orifice", description='End of the delivery line: "orifice" (a line volume and a load '
+                               'orifice sized for the outlet pressure) or "pressure" (the '
+                               "outlet pressure is imposed behind the line resistance).")
+    line_volume: _Volume | None = Field(
+        None, description="Delivery-line volume [m^3] (orifice delivery); default 10 x the "
+                          "displacement per rev.")
+    line_diameter: Annotated[float, _quantity("m"), _within(0.0)] = Field(
+        0.008, description="Diameter of the delivery-line connection [m] (its orifice area).")
+    load_orifice_area: Annotated[float, _quantity("m^2"), _within(0.0)] | None = Field(
+        None, description="Load orifice area [m^2]; default: adjusted so that the mean line "
+                          "pressure equals operating.outlet_pressure.")
+    discharge_coefficients: DischargeCoefficients = Field(
+        default_factory=DischargeCoefficients, description="C_d per connection type.")
+    transition_reynolds: Annotated[_PlainNumber, _within(0.0)] = Field(
+        10.0, description="Laminar-turbulent transition Reynolds number of the orifices [-].")
+    axial_slices: Annotated[_Count, _within(1, 64, low_inclusive=True, high_inclusive=True)] = Field(
+        8, description="Axial slices of a helical pair, each with its own CVs [-]; 1-64 "
+                       "(spur pairs use one).")
+    periodic_tolerance: Annotated[_PlainNumber, _within(0.0, 1e-2)] = Field(
+        1e-6, description="Periodic steady state: largest change of any CV pressure over one "
+                          "mesh cycle, relative to the outlet-inlet pressure difference [-].")
+    max_cycles: Annotated[_Count, _within(2, 100000, low_inclusive=True, high_inclusive=True)] = Field(
+        2000, description="Most mesh cycles to reach the periodic state [-].")
+    newton_tolerance: Annotated[float, _quantity("Pa"), _within(0.0)] = Field(
+        1e-3, description="Newton iterations stop when no pressure changes by more [Pa].")
+
+
+__all__ = ["DischargeCoefficients", "LPInput"]
