@@ -1,0 +1,316 @@
+"""Assemble the LP network of a pump: nodes, volumes and branches over one mesh cycle.
+
+Nodes: the tooth-space CVs of every axial slice (gear-1 spaces, then gear-2 spaces, per
+slice), then the outlet chamber and, with ``delivery = "orifice"``, the delivery-line volume
+(the *border* nodes, coupled to every slice); boundary nodes: the inlet (prescribed inlet
+pressure) and the end of the delivery line (outlet pressure, or the tank at the inlet pressure
+behind the load orifice).
+
+Branches (docs/lp-model.md §3):
+
+=============  =========================  =========================================
+kind           law                        geometry
+=============  =========================  =========================================
+port           orifice, C_d port          b_l x tip-circle length open to a port
+relief groove  orifice, C_d groove        overlap of the CV with a groove, per plate
+lateral groove orifice, C_d groove        space area x angular overlap, one plate
+mesh           orifice, C_d mesh          b_l x throat or interface width
+tip            Couette-Poiseuille         w = b_l, h = radial clearance, L = tip land
+                                          under the bore, bore moving at -omega r_a
+lateral        Couette-Poiseuille         w = r_a - r_f, h = lateral clearance,
+                                          L = mid-height tooth thickness, per face
+line, load     orifice                    line diameter; load area
+=============  =========================  =========================================
+
+The tip and lateral shear terms are written in the gear's frame, where the CVs are at rest
+and the casing moves backwards: they carry oil from the leading space to the trailing one.
+The clearance layer between a space's tip opening and the bore belongs to the CV.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from gearpump.geometry.gear_pair import GearPair
+from gearpump.lp.tables import CycleTables
+
+#: a tip land shorter than this fraction of its length under the bore does not seal [-]
+MIN_SEALED_FRACTION = 0.02
+
+
+@dataclass(frozen=True)
+class LPNetwork:
+    """Arrays for :func:`gearpump.numerics.hydraulic_network.integrate_cycle` plus labels."""
+
+    n_slices: int
+    cvs_per_slice: int
+    z1: int
+    z2: int
+    n_states: int
+    outlet_node: int
+    line_node: int              # -1 with a prescribed delivery pressure
+    inlet_node: int
+    end_node: int
+    volume: np.ndarray          # (n + 1, N): frame n is the next cycle's frame 0, renumbered
+    jump: np.ndarray            # (n, N)
+    # branch arrays are (n + 1, M) like the volumes
+    orifice_a: np.ndarray
+    orifice_b: np.ndarray
+    orifice_k: np.ndarray
+    orifice_dpt: np.ndarray
+    orifice_kind: np.ndarray    # (n, M) codes ORIFICE_KINDS
+    linear_a: np.ndarray
+    linear_b: np.ndarray
+    linear_g: np.ndarray
+    linear_q0: np.ndarray
+    linear_kind: np.ndarray     # (n, L) codes LINEAR_KINDS
+    load_column: int            # orifice column of the load (-1 with prescribed pressure)
+    line_column: int
+    block_nodes: np.ndarray
+    block_size: np.ndarray
+    border_nodes: np.ndarray
+    node_block: np.ndarray
+    node_local: np.ndarray
+    slice_width: np.ndarray
+
+
+ORIFICE_KINDS = ("port_outlet", "port_inlet", "groove_outlet", "groove_inlet", "mesh", "line",
+                 "load")
+LINEAR_KINDS = ("tip", "lateral")
+
+
+def _slot_dh(w, h):
+    w = np.asarray(w, dtype=float)
+    h = np.asarray(h, dtype=float)
+    return np.where(w + h > 0, 2.0 * w * h / np.maximum(w + h, 1e-300), 0.0)
+
+
+@dataclass(frozen=True)
+class NetworkInputs:
+    """Everything besides the tables that the network needs (SI)."""
+
+    speed: float                            # omega_1 [rad/s]
+    radial_clearance: tuple[float, float]   # [m]
+    lateral_clearance: float                # [m]
+    relief_plates: int                      # plates carrying the relief grooves (0, 1, 2)
+    lateral_grooves: tuple                  # LateralGrooveInput items
+    slice_shifts: tuple[int, ...]           # grid shift of each axial slice
+    outlet_volume: float                    # [m^3]
+    line_volume: float | None               # [m^3]; None: prescribed delivery pressure
+    line_area: float                        # [m^2]
+    load_area: float                        # [m^2] (initial value when adjusted)
+    cd_port: float
+    cd_groove: float
+    cd_mesh: float
+    cd_line: float
+    cd_load: float
+    transition_reynolds: float
+    density: float                          # reference [kg/m^3]
+    viscosity: float                        # reference dynamic [Pa s]
+
+
+def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LPNetwork:
+    """The network over one mesh cycle (frames of ``tables``)."""
+    z1, z2 = tables.teeth
+    zc = z1 + z2
+    n = tables.n_steps
+    ns = len(inp.slice_shifts)
+    b_l = pair.facewidth / ns
+    n_cv = ns * zc
+    outlet = n_cv
+    line = n_cv + 1 if inp.line_volume is not None else -1
+    n_states = n_cv + (2 if line >= 0 else 1)
+    inlet = n_states
+    end = n_states + 1
+    nu = inp.viscosity / inp.density
+    rho = inp.density
+    omega = (inp.speed, inp.speed * z1 / z2)
+    ra = pair.tip_radius
+    rf = pair.root_radius
+    h_tip = inp.radial_clearance
+    h_lat = inp.lateral_clearance
+
+    def k_and_dpt(area, cd, dh):
+        area = np.asarray(area, dtype=float)
+        k = cd * area * math.sqrt(2.0 / rho)
+        vel = inp.transition_reynolds * nu / (cd * np.maximum(dh, 1e-12))
+        return k, 0.5 * rho * vel * vel
+
+    volume = np.zeros((n, n_states))
+    jump = np.zeros((n, n_states))
+    volume[:, outlet] = inp.outlet_volume
+    if line >= 0:
+        volume[:, line] = inp.line_volume
+    ocols = []   # per column: (a (n,), b (n,), k (n,), dpt (n,), kind)
+    lcols = []   # per column: (a, b, g, q0, kind)
+    frames = np.arange(n)
+    gear_of = np.array([0] * z1 + [1] * z2)
+    local_of = np.concatenate([np.arange(z1), np.arange(z2)])
+    for sl, shift in enumerate(inp.slice_shifts):
+        frame_t = (frames + shift) % n                 # transverse frame of this slice
+        cyc = (frames + shift) // n                    # cycles ahead of the solver frame
+        # column of state CV q in the transverse tables: gear 1 k -> k + c, gear 2 j -> j - c
+        col = np.where(gear_of[None, :] == 0,
+                       (local_of[None, :] + cyc[:, None]) % z1,
+                       z1 + (local_of[None, :] - cyc[:, None]) % z2)          # (n, Zc)
+        rows = frame_t[:, None]
+        base = sl * zc
+        h_of = np.where(gear_of == 0, h_tip[0], h_tip[1])[None, :]
+        volume[:, base:base + zc] = b_l * (tables.area[rows, col] + h_of * tables.covered_arc[rows, col])
+        jump[:, base:base + zc] = b_l * tables.jump[rows, col]
+        states = base + np.arange(zc)[None, :].repeat(n, axis=0)
+        # ports
+        for side, node, length in (("outlet", outlet, tables.port_outlet),
+                                   ("inlet", inlet, tables.port_inlet)):
+            w = length[rows, col]
+            area = b_l * w
+            k, dpt = k_and_dpt(area, inp.cd_port, _slot_dh(b_l, w))
+            code = ORIFICE_KINDS.index("port_" + side)
+            for q in range(zc):
+                ocols.append((states[:, q], np.full(n, node), k[:, q], dpt[:, q], code))
+        # relief grooves: plate 1 on the first slice, plate 2 on the last
+        plates = 0
+        if inp.relief_plates >= 1 and sl == 0:
+            plates += 1
+        if inp.relief_plates == 2 and sl == ns - 1:
+            plates += 1
+        if plates:
+            for side, node, overlap in (("outlet", outlet, tables.groove_outlet),
+                                        ("inlet", inlet, tables.groove_inlet)):
+                area = plates * overlap[rows, col]
+                k, dpt = k_and_dpt(area, inp.cd_groove, np.sqrt(4 * area / math.pi))
+                code = ORIFICE_KINDS.index("groove_" + side)
+                for q in range(zc):
+                    if np.any(area[:, q] > 0):
+                        ocols.append((states[:, q], np.full(n, node), k[:, q], dpt[:, q], code))
+        # lateral grooves (plate 1)
+        if sl == 0:
+            for groove in inp.lateral_grooves:
+                g = groove.gear - 1
+                node = outlet if groove.side == "outlet" else inlet
+                code = ORIFICE_KINDS.index("groove_" + groove.side)
+                area = _lateral_groove_area(pair, tables, g, groove, rows, col)
+                k, dpt = k_and_dpt(area, inp.cd_groove, np.sqrt(4 * area / math.pi))
+                cols_g = range(z1) if g == 0 else range(z1, zc)
+                for q in cols_g:
+                    if np.any(area[:, q] > 0):
+                        ocols.append((states[:, q], np.full(n, node), k[:, q], dpt[:, q], code))
+        # mesh links, from transverse labels back to state labels
+        la, lb, lw = tables.link_a[frame_t], tables.link_b[frame_t], tables.link_width[frame_t]
+
+        def state_of(qt, cyc=cyc, base=base):
+            g1 = qt < z1
+            lab = np.where(g1, (qt - cyc[:, None]) % z1, z1 + (qt - z1 + cyc[:, None]) % z2)
+            return np.where(qt >= 0, base + lab, -1)
+
+        sa, sb = state_of(la), state_of(lb)
+        area = b_l * lw
+        k, dpt = k_and_dpt(area, inp.cd_mesh, 2.0 * lw)
+        for c in range(la.shape[1]):
+            ocols.append((sa[:, c], sb[:, c], np.where(sa[:, c] >= 0, k[:, c], 0.0), dpt[:, c],
+                          ORIFICE_KINDS.index("mesh")))
+        # tip and lateral gaps: leading space a, trailing space b (gear frame: casing moves back)
+        faces = 2 if ns == 1 else (1 if sl in (0, ns - 1) else 0)
+        for q in range(zc):
+            g = gear_of[q]
+            s = local_of[q]
+            z = (z1, z2)[g]
+            ahead = base + ((s + 1) % z if g == 0 else z1 + (s - 1) % z)
+            sealed = tables.tip_sealed[rows[:, 0], col[:, q]]
+            land = tables.tip_land[g]
+            active = sealed > MIN_SEALED_FRACTION * land
+            h = h_tip[g]
+            g_tip = np.where(active, b_l * h ** 3 / (12.0 * inp.viscosity
+                                                      * np.maximum(sealed, 1e-12)), 0.0)
+            q_tip = np.where(active, 0.5 * b_l * h * omega[g] * ra[g] * sealed / land, 0.0)
+            lcols.append((np.full(n, ahead), np.full(n, base + q), g_tip, q_tip,
+                          LINEAR_KINDS.index("tip")))
+            if faces:
+                g_lat = (faces * (ra[g] - rf[g]) * h_lat ** 3
+                         / (12.0 * inp.viscosity * tables.mid_thickness[g]))
+                q_lat = faces * h_lat * omega[g] * (ra[g] ** 2 - rf[g] ** 2) / 4.0
+                lcols.append((np.full(n, ahead), np.full(n, base + q), np.full(n, g_lat),
+                              np.full(n, q_lat), LINEAR_KINDS.index("lateral")))
+    # delivery line and load
+    line_column = len(ocols)
+    k, dpt = k_and_dpt(inp.line_area, inp.cd_line, math.sqrt(4 * inp.line_area / math.pi))
+    ocols.append((np.full(n, outlet), np.full(n, line if line >= 0 else end), np.full(n, float(k)),
+                  np.full(n, float(dpt)), ORIFICE_KINDS.index("line")))
+    load_column = -1
+    if line >= 0:
+        load_column = len(ocols)
+        k, dpt = k_and_dpt(inp.load_area, inp.cd_load, math.sqrt(4 * inp.load_area / math.pi))
+        ocols.append((np.full(n, line), np.full(n, end), np.full(n, float(k)),
+                      np.full(n, float(dpt)), ORIFICE_KINDS.index("load")))
+    oa = np.stack([c[0] for c in ocols], axis=1).astype(np.int64)
+    ob = np.stack([c[1] for c in ocols], axis=1).astype(np.int64)
+    ok = np.stack([c[2] for c in ocols], axis=1).astype(float)
+    odpt = np.stack([c[3] for c in ocols], axis=1).astype(float)
+    okind = np.array([c[4] for c in ocols], dtype=np.int64)[None, :].repeat(n, axis=0)
+    oa = np.where(ok > 0, oa, -1)
+    la_ = np.stack([c[0] for c in lcols], axis=1).astype(np.int64)
+    lb_ = np.stack([c[1] for c in lcols], axis=1).astype(np.int64)
+    lg = np.stack([c[2] for c in lcols], axis=1).astype(float)
+    lq = np.stack([c[3] for c in lcols], axis=1).astype(float)
+    lkind = np.array([c[4] for c in lcols], dtype=np.int64)[None, :].repeat(n, axis=0)
+    la_ = np.where((lg > 0) | (lq != 0), la_, -1)
+    # frame n (the next cycle's frame 0) in this cycle's numbering closes the cycle
+    def to_current(idx):
+        idx = np.asarray(idx)
+        sl, q = np.divmod(np.where((idx >= 0) & (idx < n_cv), idx, 0), zc)
+        q = np.where(q < z1, (q - 1) % z1, z1 + (q - z1 + 1) % z2)
+        return np.where((idx >= 0) & (idx < n_cv), sl * zc + q, idx)
+
+    first = volume[0].copy()
+    first[:n_cv] = volume[0, to_current_inverse(np.arange(n_cv), zc, z1, z2)]
+    volume = np.vstack([volume, first[None, :]])
+    oa = np.vstack([oa, to_current(oa[0])[None, :]])
+    ob = np.vstack([ob, to_current(ob[0])[None, :]])
+    ok = np.vstack([ok, ok[:1]])
+    odpt = np.vstack([odpt, odpt[:1]])
+    okind = np.vstack([okind, okind[:1]])
+    la_ = np.vstack([la_, to_current(la_[0])[None, :]])
+    lb_ = np.vstack([lb_, to_current(lb_[0])[None, :]])
+    lg = np.vstack([lg, lg[:1]])
+    lq = np.vstack([lq, lq[:1]])
+    lkind = np.vstack([lkind, lkind[:1]])
+    # block-arrow layout: one block per slice, the chambers on the border
+    block_nodes = np.arange(n_cv).reshape(ns, zc)
+    block_size = np.full(ns, zc)
+    border = np.arange(n_cv, n_states)
+    node_block = np.concatenate([np.repeat(np.arange(ns), zc), np.full(len(border), -1)])
+    node_local = np.concatenate([np.tile(np.arange(zc), ns), np.arange(len(border))])
+    return LPNetwork(n_slices=ns, cvs_per_slice=zc, z1=z1, z2=z2, n_states=n_states,
+                     outlet_node=outlet, line_node=line, inlet_node=inlet, end_node=end,
+                     volume=volume, jump=jump, orifice_a=oa, orifice_b=ob, orifice_k=ok,
+                     orifice_dpt=odpt, orifice_kind=okind, linear_a=la_, linear_b=lb_,
+                     linear_g=lg, linear_q0=lq, linear_kind=lkind, load_column=load_column,
+                     line_column=line_column, block_nodes=block_nodes, block_size=block_size,
+                     border_nodes=border, node_block=node_block, node_local=node_local,
+                     slice_width=np.full(ns, b_l))
+
+
+def to_current_inverse(idx, zc, z1, z2):
+    """For each CV of this cycle's numbering, its index in the next cycle's numbering
+    (gear-1 space k is k+1 there, gear-2 space j is j-1)."""
+    sl, q = np.divmod(np.asarray(idx), zc)
+    q = np.where(q < z1, (q + 1) % z1, z1 + (q - z1 - 1) % z2)
+    return sl * zc + q
+
+
+def _lateral_groove_area(pair, tables, g, groove, rows, col):
+    """Overlap area [m^2] of each space with a lateral groove (angular fraction of the space)."""
+    z1, z2 = tables.teeth
+    p = 2 * math.pi / (z1, z2)[g]
+    lo, hi = ((groove.start_angle, groove.end_angle) if groove.side == "inlet"
+              else (-groove.end_angle, -groove.start_angle))
+    out = np.zeros(rows.shape[:1] + (z1 + z2,))
+    qs = range(z1) if g == 0 else range(z1, z1 + z2)
+    for q in qs:
+        phi = tables.space_angle[rows[:, 0], col[:, q]]
+        frac = np.maximum(0.0, np.minimum(phi + p / 2, hi) - np.maximum(phi - p / 2, lo)) / p
+        out[:, q] = frac * tables.area[rows[:, 0], col[:, q]]
+    return out

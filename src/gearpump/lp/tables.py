@@ -1,0 +1,279 @@
+"""Geometry pre-processing of the LP model: tables over one mesh cycle (thesis §3.2).
+
+All teeth are alike, so one mesh cycle :math:`2\\pi/z_1` of transverse frames holds the
+geometry of every control volume (CV): after a cycle, space *k* of gear 1 stands where
+space *k+1* stood at its start, and space *j* of gear 2 where *j-1* stood. The solver
+relabels the CVs at the end of each cycle and reuses the same tables.
+
+Per frame *i* (driving-gear angle :math:`i\\Delta\\vartheta`), for every CV *q* (gear-1
+spaces first, then gear-2 spaces, in the frame's local numbering):
+
+- ``area``: transverse area [m^2] (:mod:`gearpump.lp.mesh_cells` in the mesh; the full
+  space elsewhere);
+- ``port_outlet``, ``port_inlet``: tip-circle length open to the casing ports [m];
+- ``groove_outlet``, ``groove_inlet``: overlap with the relief grooves on one plate [m^2];
+- ``covered_arc``: length of the space's tip opening under the bore [m] (the clearance
+  layer above it belongs to the CV);
+- ``tip_sealed``: length of the tip land of the tooth on the space's leading side that lies
+  under the bore [m], and ``tip_angle``, its angle from the line of centres [rad];
+- ``links``: mesh connections ``(q_a, q_b, width [m], kind)``, kind 0 throat, 1 interface;
+- ``jump``: the V_var hand-over, the change of area [m^2] when the set of cutting throats
+  changes between frame *i* and *i+1* (zero sum).
+
+Lengths [m], areas [m^2], angles [rad].
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+from tqdm import tqdm
+
+from gearpump.geometry.gear_pair import GearPair
+from gearpump.kinematics.analysis import with_minimum_backlash
+from gearpump.kinematics.mesh_frame import build_templates
+from gearpump.lp.mesh_cells import analyse_frame, port_arcs
+
+TABLES_VERSION = 1
+
+
+@dataclass(frozen=True)
+class CycleTables:
+    """Geometry of every CV over one mesh cycle (see the module docstring)."""
+
+    step: float
+    n_steps: int
+    teeth: tuple[int, int]
+    area: np.ndarray            # (n, Z)
+    port_outlet: np.ndarray     # (n, Z)
+    port_inlet: np.ndarray      # (n, Z)
+    groove_outlet: np.ndarray   # (n, Z)
+    groove_inlet: np.ndarray    # (n, Z)
+    covered_arc: np.ndarray     # (n, Z)
+    tip_sealed: np.ndarray      # (n, Z)
+    tip_angle: np.ndarray       # (n, Z)
+    space_angle: np.ndarray     # (n, Z) space centre from the line of centres, + to the inlet
+    link_a: np.ndarray          # (n, M) int, -1 unused
+    link_b: np.ndarray          # (n, M) int
+    link_width: np.ndarray      # (n, M)
+    link_kind: np.ndarray       # (n, M) int
+    jump: np.ndarray            # (n, Z)
+    min_throat: np.ndarray      # (n,)
+    full_area: tuple[float, float]
+    tip_land: tuple[float, float]          # tip land arc length [m]
+    mid_thickness: tuple[float, float]     # tooth arc thickness at mid height [m]
+
+    def to_arrays(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def _interval_overlap(lo, hi, a, b):
+    """Length of [lo, hi] ∩ [a, b] (arrays, angles unwrapped near each other)."""
+    return np.maximum(0.0, np.minimum(hi, b) - np.maximum(lo, a))
+
+
+def _from_centre_line(gear: int, polar):
+    """Angle from the line of centres, positive towards the inlet (+y), in (-pi, pi]."""
+    phi = polar if gear == 0 else math.pi - polar
+    return (np.asarray(phi) + math.pi) % (2 * math.pi) - math.pi
+
+
+def _analytic_openings(pair: GearPair, gear: int, centre_angle, lens, outlet_angle, inlet_angle):
+    """Port-open and bore-covered tip-opening lengths [m] of spaces centred at polar angle
+    ``centre_angle`` (arrays); ``lens``: half-angle of the tip-circle overlap."""
+    z = pair.teeth[gear]
+    ra = pair.tip_radius[gear]
+    p = 2 * math.pi / z
+    half_land = float(pair.half_thickness_angle(gear, ra))
+    half_open = 0.5 * p - half_land
+    phi = _from_centre_line(gear, centre_angle)
+    lo, hi = phi - half_open, phi + half_open
+    out = _interval_overlap(lo, hi, -outlet_angle, -lens) if outlet_angle > lens else 0 * phi
+    inl = _interval_overlap(lo, hi, lens, inlet_angle) if inlet_angle > lens else 0 * phi
+    in_lens = _interval_overlap(lo, hi, -lens, lens)
+    sealed_lo, sealed_hi = max(inlet_angle, lens), 2 * math.pi - max(outlet_angle, lens)
+    covered = _interval_overlap(np.mod(lo, 2 * math.pi), np.mod(lo, 2 * math.pi) + 2 * half_open,
+                                sealed_lo, sealed_hi)
+    covered = np.where(in_lens > 0, 0.0, covered)
+    return ra * out, ra * inl, ra * covered
+
+
+def _tip_sealing(pair: GearPair, gear: int, tooth_angle, lens, outlet_angle, inlet_angle):
+    """Length [m] of the tip land under the bore, and the land angle from the centre line."""
+    ra = pair.tip_radius[gear]
+    half_land = float(pair.half_thickness_angle(gear, ra))
+    phi = np.mod(_from_centre_line(gear, tooth_angle), 2 * math.pi)
+    sealed_lo, sealed_hi = max(inlet_angle, lens), 2 * math.pi - max(outlet_angle, lens)
+    sealed = _interval_overlap(phi - half_land, phi + half_land, sealed_lo, sealed_hi)
+    return ra * sealed, phi
+
+
+def relabel_next_cycle(values: np.ndarray, z1: int) -> np.ndarray:
+    """Values of the CVs (last axis, local numbering) in the next cycle's numbering: gear-1
+    space *k* becomes *k+1*, gear-2 space *j* becomes *j-1*."""
+    out = np.empty_like(values)
+    out[..., :z1] = np.roll(values[..., :z1], 1, axis=-1)
+    out[..., z1:] = np.roll(values[..., z1:], -1, axis=-1)
+    return out
+
+
+def relabel_previous_cycle(values: np.ndarray, z1: int) -> np.ndarray:
+    """Inverse of :func:`relabel_next_cycle`."""
+    out = np.empty_like(values)
+    out[..., :z1] = np.roll(values[..., :z1], -1, axis=-1)
+    out[..., z1:] = np.roll(values[..., z1:], 1, axis=-1)
+    return out
+
+
+def volume_jumps(area: np.ndarray, z1: int, threshold: float = 1e-3) -> np.ndarray:
+    """The V_var hand-overs: discontinuities of the CV areas between frames *i* and *i+1*.
+
+    A CV's division changes at discrete instants (a throat starts or stops cutting, a piece
+    of an open segment changes owner), and its area jumps. With
+    :math:`\\Delta_i = A_{i+1}-A_i` the jump is the part of :math:`\\Delta_i` that the
+    neighbouring changes do not explain, :math:`J_i = \\Delta_i - (\\Delta_{i-1}+\\Delta_{i+1})/2`,
+    which is :math:`O(\\Delta\\vartheta^3 A''')` for a smooth area. Values below ``threshold``
+    times the largest area are smooth and set to zero; the jumps of one transition are made
+    to add up to zero (the fluid area of a frame does not jump).
+    """
+    n = area.shape[0]
+    # frames -2, -1 and n, n+1 in this cycle's numbering
+    ext = np.concatenate([relabel_next_cycle(area[-2:], z1), area,
+                          relabel_previous_cycle(area[:2], z1)])
+    delta = np.diff(ext, axis=0)          # frame i -> delta[i + 2] = A[i+1] - A[i]
+    floor = threshold * float(np.max(area))
+    jump = np.zeros_like(area)
+    smooth = delta.copy()
+    for _ in range(4 * n):
+        residual = smooth[2:n + 2] - 0.5 * (smooth[1:n + 1] + smooth[3:n + 3])
+        i, q = np.unravel_index(np.argmax(np.abs(residual)), residual.shape)
+        if abs(residual[i, q]) <= floor:
+            break
+        jump[i, q] += residual[i, q]
+        smooth[i + 2, q] -= residual[i, q]
+        # the same transition seen from the neighbouring cycles
+        if n + 2 + i < smooth.shape[0]:
+            smooth[n + 2 + i, :] = relabel_previous_cycle(delta[i + 2] - jump[i], z1)
+        if i >= n - 2:
+            smooth[i + 2 - n, :] = relabel_next_cycle(delta[i + 2] - jump[i], z1)
+    for i in np.flatnonzero(np.any(jump != 0.0, axis=1)):
+        hit = jump[i] != 0.0
+        jump[i, hit] -= jump[i, hit].sum() / hit.sum()
+    return jump
+
+
+def tables_key(pair: GearPair, casing, angular_step: float, flank_points: int) -> str:
+    """A hash of everything the tables depend on (for the on-disk cache)."""
+    payload = {
+        "version": TABLES_VERSION, "pair": pair.to_dict(), "step": angular_step,
+        "flank_points": flank_points, "outlet": casing.outlet_port_angle,
+        "inlet": casing.inlet_port_angle,
+        "grooves": None if casing.relief_grooves is None else casing.relief_grooves.model_dump(),
+    }
+    text = json.dumps(payload, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
+                       grooves: tuple | None, angular_step: float, flank_points: int = 120,
+                       progress: bool = False) -> CycleTables:
+    """Sweep one mesh cycle and tabulate the CV geometry.
+
+    ``grooves``: (outlet polygon, inlet polygon) as shapely Polygons in the pump frame, or None.
+    """
+    pair = with_minimum_backlash(pair)
+    z1, z2 = pair.teeth
+    zs = (z1, z2)
+    big_z = z1 + z2
+    pitch = 2 * math.pi / z1
+    n = max(8, int(round(pitch / angular_step)))
+    step = pitch / n
+    tpl = build_templates(pair, flank_points=flank_points)
+    arcs = port_arcs(tpl, outlet_angle, inlet_angle)
+    lens = tpl.lens_half_angle
+    area = np.full((n, big_z), np.nan)
+    p_out = np.zeros((n, big_z))
+    p_in = np.zeros((n, big_z))
+    g_out = np.zeros((n, big_z))
+    g_in = np.zeros((n, big_z))
+    min_throat = np.full(n, np.nan)
+    links = []
+    in_range = (set(s % z1 for s in tpl.teeth1[:-1]), set(s % z2 for s in tpl.teeth2[:-1]))
+
+    def q_of(key):
+        g, s = key
+        return s % z1 if g == 0 else z1 + s % z2
+
+    for i in tqdm(range(n), disable=not progress, desc="LP geometry", unit="frame", leave=False):
+        theta = i * step
+        cells = analyse_frame(tpl, theta, arcs, grooves)
+        for key, value in cells.area.items():
+            area[i, q_of(key)] = value
+        for key, (lo, li) in cells.port_length.items():
+            p_out[i, q_of(key)] = lo
+            p_in[i, q_of(key)] = li
+        for key, (ao, ai) in cells.groove_area.items():
+            g_out[i, q_of(key)] = ao
+            g_in[i, q_of(key)] = ai
+        frame_links = [(q_of(a), q_of(b), w, 0) for a, b, w in cells.throats]
+        frame_links += [(q_of(a), q_of(b), w, 1) for a, b, w in cells.interfaces]
+        links.append(frame_links)
+        min_throat[i] = cells.min_throat
+    full = []
+    for g in (0, 1):
+        block = area[:, :z1] if g == 0 else area[:, z1:]
+        full.append(float(np.nanmax(block)))
+    area[:, :z1] = np.where(np.isnan(area[:, :z1]), full[0], area[:, :z1])
+    area[:, z1:] = np.where(np.isnan(area[:, z1:]), full[1], area[:, z1:])
+    jump = volume_jumps(area, z1)
+    # analytic openings of the spaces outside the frame window, and the bore layer of all
+    theta = np.arange(n)[:, None] * step
+    covered = np.zeros((n, big_z))
+    tip_sealed = np.zeros((n, big_z))
+    tip_angle = np.zeros((n, big_z))
+    space_angle = np.zeros((n, big_z))
+    for g in (0, 1):
+        z = zs[g]
+        p = 2 * math.pi / z
+        s = np.arange(z)[None, :]
+        cols = slice(0, z1) if g == 0 else slice(z1, big_z)
+        rot = theta if g == 0 else math.pi + np.array(
+            [tpl.gear2_angle(float(t)) for t in theta[:, 0]])[:, None]
+        centre = rot + (s + 0.5) * p
+        space_angle[:, cols] = _from_centre_line(g, centre)
+        lo, li, cov = _analytic_openings(pair, g, centre, lens[g], outlet_angle, inlet_angle)
+        outside = np.array([si not in in_range[g] for si in range(z)])[None, :]
+        p_out[:, cols] = np.where(outside, lo, p_out[:, cols])
+        p_in[:, cols] = np.where(outside, li, p_in[:, cols])
+        covered[:, cols] = cov
+        # the tooth on the leading side: gear 1 turns +angle (tooth s+1), gear 2 -angle (tooth s)
+        lead = rot + (s + 1) * p if g == 0 else rot + s * p
+        ts, ta = _tip_sealing(pair, g, lead, lens[g], outlet_angle, inlet_angle)
+        tip_sealed[:, cols] = ts
+        tip_angle[:, cols] = ta
+    m = max(1, max(len(fl) for fl in links))
+    la = np.full((n, m), -1, dtype=np.int64)
+    lb = np.full((n, m), -1, dtype=np.int64)
+    lw = np.zeros((n, m))
+    lk = np.zeros((n, m), dtype=np.int64)
+    for i, fl in enumerate(links):
+        for c, (a, b, w, kind) in enumerate(fl):
+            la[i, c], lb[i, c], lw[i, c], lk[i, c] = a, b, w, kind
+    lands = tuple(2 * pair.tip_radius[g] * float(pair.half_thickness_angle(g, pair.tip_radius[g]))
+                  for g in (0, 1))
+    mids = []
+    for g in (0, 1):
+        r_mid = 0.5 * (pair.tip_radius[g] + pair.root_radius[g])
+        r_eval = max(r_mid, pair.base_radius[g] * 1.0000001)
+        mids.append(2 * r_mid * float(pair.half_thickness_angle(g, r_eval)))
+    return CycleTables(step=step, n_steps=n, teeth=(z1, z2), area=area, port_outlet=p_out,
+                       port_inlet=p_in, groove_outlet=g_out, groove_inlet=g_in,
+                       covered_arc=covered, tip_sealed=tip_sealed, tip_angle=tip_angle,
+                       space_angle=space_angle,
+                       link_a=la, link_b=lb, link_width=lw, link_kind=lk, jump=jump,
+                       min_throat=min_throat, full_area=(full[0], full[1]),
+                       tip_land=(lands[0], lands[1]), mid_thickness=(mids[0], mids[1]))

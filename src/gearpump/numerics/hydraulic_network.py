@@ -1,0 +1,416 @@
+"""Implicit integration of a network of compressible control volumes over a periodic table.
+
+A network has *state nodes* (unknown pressure, volume :math:`V_i(\\vartheta)`) and
+*boundary nodes* (prescribed pressure), joined by branches. The mass of a node is
+:math:`m_i = \\rho(P_i)V_i`, and with the independent variable :math:`\\vartheta = \\omega t`
+
+.. math:: \\frac{dm_i}{d\\vartheta} = \\frac{1}{\\omega}\\sum_{b\\to i}\\dot m_b,\\qquad
+          \\dot m_b = \\rho(P_{up})\\,Q_b(P_a, P_b)
+
+(thesis Eqns 27-29 in conservative form: pressure is the unknown, mass is what is conserved).
+Branch laws (volume flow from *a* to *b*):
+
+- orifice (Eqn 31, regularised): :math:`Q = k\\,\\Delta P/(\\Delta P^2+\\Delta P_t^2)^{1/4}`,
+  :math:`k = C_d A\\sqrt{2/\\rho_{ref}}`;
+- laminar gap (Eqn 30): :math:`Q = g\\,e^{-\\alpha(\\bar P - P_{ref})}\\Delta P + q_0`, with
+  the Barus viscosity at the mean gap pressure and the shear flow :math:`q_0`.
+
+Density law: constant bulk modulus :math:`\\rho = \\rho_r e^{(P-P_r)/K}` (kind 0) or Tait
+:math:`\\rho = \\rho_0/(1 - C\\ln((B+P)/(B+P_0)))` (kind 1). Below the floor pressure
+:math:`P_f` the mixture density falls linearly, :math:`\\rho(P_f)[1 + (P-P_f)/K_c]` with
+:math:`K_c = P_f`: vapour and released gas take the volume while the pressure drops from
+:math:`P_f` to 0 as the void fraction :math:`1-\\rho/\\rho(P_f)` goes from 0 to 1.
+
+Time stepping: BDF2 (backward Euler on the very first step) with Newton iterations and the
+analytic Jacobian. The Jacobian is *block-arrow*: nodes are grouped in blocks (which only
+couple among themselves) plus a few *border* nodes coupled to everything; each Newton step
+factorises the blocks and solves the border by the Schur complement.
+
+Volume hand-over (V_var): when a node's volume table jumps between two frames, the jump
+:math:`\\Delta V_i` (zero sum over the nodes) moves mass :math:`\\bar\\rho\\Delta V_i` between
+the nodes, applied to the stored history so that the BDF difference does not see it.
+
+The tables span one *cycle* of ``n`` steps; the caller relabels nodes between cycles.
+Knows nothing about pumps. SI units.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+#: Newton corrections below this [Pa] are taken whole (the regularised orifice is linear
+#: there); larger ones are halved until the residual falls
+LINE_SEARCH_ABOVE = 50.0
+
+
+@njit(cache=True)
+def density(p, law):
+    """(rho, drho/dp) for the law array ``[kind, a, b, c, d, p_floor, k_cav]``."""
+    kind = int(law[0])
+    p_floor = law[5]
+    k_cav = law[6]
+    q = p if p > p_floor else p_floor
+    if kind == 0:
+        rho_r, p_r, k = law[1], law[2], law[3]
+        rho = rho_r * math.exp((q - p_r) / k)
+        drho = rho / k
+    else:
+        rho0, b, c, p0 = law[1], law[2], law[3], law[4]
+        den = 1.0 - c * math.log((b + q) / (b + p0))
+        rho = rho0 / den
+        drho = rho0 / (den * den) * c / (b + q)
+    if p < p_floor:
+        return rho * (1.0 + (p - p_floor) / k_cav), rho / k_cav
+    return rho, drho
+
+
+@njit(cache=True)
+def _add(row, col, val, node_block, node_local, n_states, jb, cb, db, ee):
+    """Add val to J[row, col] in the block-arrow storage (boundary columns are dropped)."""
+    if col >= n_states:
+        return
+    br = node_block[row]
+    bc = node_block[col]
+    if br >= 0 and bc >= 0:
+        jb[br, node_local[row], node_local[col]] += val
+    elif br >= 0:
+        cb[br, node_local[row], node_local[col]] += val
+    elif bc >= 0:
+        db[bc, node_local[row], node_local[col]] += val
+    else:
+        ee[node_local[row], node_local[col]] += val
+
+
+@njit(cache=True)
+def _branch_flows(i, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alpha, p_ref,
+                  n_states, net, want_jac, node_block, node_local, jb, cb, db, ee, inv_omega):
+    """Net mass inflow of every node at frame ``i`` (into ``net``); Jacobian of -net/omega."""
+    for c in range(oa.shape[1]):
+        a = oa[i, c]
+        if a < 0:
+            continue
+        b = ob[i, c]
+        k = ok[i, c]
+        if k <= 0.0:
+            continue
+        dp = p[a] - p[b]
+        t2 = odpt[i, c] * odpt[i, c]
+        s = dp * dp + t2
+        s4 = math.sqrt(math.sqrt(s))
+        q = k * dp / s4
+        dq = k * (0.5 * dp * dp + t2) / (s * s4)
+        up = a if dp >= 0.0 else b
+        rho_up, drho_up = density(p[up], law)
+        mdot = rho_up * q
+        net[a] -= mdot
+        net[b] += mdot
+        if want_jac:
+            dma = rho_up * dq
+            dmb = -rho_up * dq
+            if up == a:
+                dma += drho_up * q
+            else:
+                dmb += drho_up * q
+            # residual R = ... - net/omega: row a gets +mdot/omega, row b gets -mdot/omega
+            if a < n_states:
+                _add(a, a, dma * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
+                _add(a, b, dmb * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
+            if b < n_states:
+                _add(b, a, -dma * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
+                _add(b, b, -dmb * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
+    for c in range(la.shape[1]):
+        a = la[i, c]
+        if a < 0:
+            continue
+        b = lb[i, c]
+        g = lg[i, c]
+        pm = 0.5 * (p[a] + p[b])
+        f = math.exp(-visc_alpha * (pm - p_ref))
+        dp = p[a] - p[b]
+        q = g * f * dp + lq[i, c]
+        up = a if q >= 0.0 else b
+        rho_up, drho_up = density(p[up], law)
+        mdot = rho_up * q
+        net[a] -= mdot
+        net[b] += mdot
+        if want_jac:
+            dqa = g * f - 0.5 * visc_alpha * g * f * dp
+            dqb = -g * f - 0.5 * visc_alpha * g * f * dp
+            dma = rho_up * dqa
+            dmb = rho_up * dqb
+            if up == a:
+                dma += drho_up * q
+            else:
+                dmb += drho_up * q
+            if a < n_states:
+                _add(a, a, dma * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
+                _add(a, b, dmb * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
+            if b < n_states:
+                _add(b, a, -dma * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
+                _add(b, b, -dmb * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
+
+
+@njit(cache=True)
+def _lu_solve_inplace(a, rhs):
+    """Solve a x = rhs (several columns) by Gaussian elimination with partial pivoting;
+    ``a`` and ``rhs`` are overwritten, the solution is left in ``rhs``."""
+    m = a.shape[0]
+    ncol = rhs.shape[1]
+    for k in range(m):
+        piv = k
+        best = abs(a[k, k])
+        for u in range(k + 1, m):
+            if abs(a[u, k]) > best:
+                best = abs(a[u, k])
+                piv = u
+        if piv != k:
+            for c in range(m):
+                tmp = a[k, c]
+                a[k, c] = a[piv, c]
+                a[piv, c] = tmp
+            for c in range(ncol):
+                tmp = rhs[k, c]
+                rhs[k, c] = rhs[piv, c]
+                rhs[piv, c] = tmp
+        inv = 1.0 / a[k, k]
+        for u in range(k + 1, m):
+            f = a[u, k] * inv
+            if f != 0.0:
+                for c in range(k + 1, m):
+                    a[u, c] -= f * a[k, c]
+                for c in range(ncol):
+                    rhs[u, c] -= f * rhs[k, c]
+    for k in range(m - 1, -1, -1):
+        inv = 1.0 / a[k, k]
+        for c in range(ncol):
+            acc = rhs[k, c]
+            for u in range(k + 1, m):
+                acc -= a[k, u] * rhs[u, c]
+            rhs[k, c] = acc * inv
+
+
+@njit(cache=True)
+def _solve_block_arrow(jb, cb, db, ee, r, block_nodes, block_size, border_nodes, dx):
+    """Solve J dx = r for the block-arrow J (Schur complement on the border)."""
+    nb = jb.shape[0]
+    nbord = ee.shape[0]
+    s = ee.copy()
+    rs = np.empty(nbord)
+    for k in range(nbord):
+        rs[k] = r[border_nodes[k]]
+    ys = np.empty((nb, block_nodes.shape[1]))
+    zs = np.empty((nb, block_nodes.shape[1], nbord))
+    for blk in range(nb):
+        m = block_size[blk]
+        a = jb[blk, :m, :m].copy()
+        rhs = np.empty((m, 1 + nbord))
+        for u in range(m):
+            rhs[u, 0] = r[block_nodes[blk, u]]
+            for k in range(nbord):
+                rhs[u, 1 + k] = cb[blk, u, k]
+        _lu_solve_inplace(a, rhs)
+        sol = rhs
+        for u in range(m):
+            ys[blk, u] = sol[u, 0]
+            for k in range(nbord):
+                zs[blk, u, k] = sol[u, 1 + k]
+        for k in range(nbord):
+            acc = 0.0
+            for u in range(m):
+                acc += db[blk, k, u] * sol[u, 0]
+            rs[k] -= acc
+            for l2 in range(nbord):
+                acc = 0.0
+                for u in range(m):
+                    acc += db[blk, k, u] * sol[u, 1 + l2]
+                s[k, l2] -= acc
+    xb = np.linalg.solve(s, rs) if nbord > 0 else np.empty(0)
+    for k in range(nbord):
+        dx[border_nodes[k]] = xb[k]
+    for blk in range(nb):
+        m = block_size[blk]
+        for u in range(m):
+            acc = ys[blk, u]
+            for k in range(nbord):
+                acc -= zs[blk, u, k] * xb[k]
+            dx[block_nodes[blk, u]] = acc
+
+
+@njit(cache=True)
+def _residual_norm(inew, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alpha, p_ref,
+                   n_states, net, node_block, node_local, jb, cb, db, ee, inv_omega, volume,
+                   m1, m2, bdf2, step, weight):
+    """Euclidean norm of the residual of the new step, in pressure units (x weight)."""
+    for q in range(net.shape[0]):
+        net[q] = 0.0
+    _branch_flows(inew, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alpha, p_ref,
+                  n_states, net, False, node_block, node_local, jb, cb, db, ee, inv_omega)
+    worst = 0.0
+    for q in range(n_states):
+        rho_q, _ = density(p[q], law)
+        v = volume[inew, q]
+        if bdf2:
+            rq = (3.0 * rho_q * v - 4.0 * m1[q] + m2[q]) / (2.0 * step) - net[q] * inv_omega
+        else:
+            rq = (rho_q * v - m1[q]) / step - net[q] * inv_omega
+        rq = rq * weight[q]
+        worst += rq * rq
+    return math.sqrt(worst)
+
+
+@njit(cache=True)
+def integrate_cycle(p, m1, m2, started, volume, jump, law, rho_ref, oa, ob, ok, odpt, la, lb,
+                    lg, lq, visc_alpha, p_ref, p_boundary, node_block, node_local, block_nodes,
+                    block_size, border_nodes, step, omega, newton_tol, max_newton,
+                    max_change, p_record, flow_record):
+    """Integrate one cycle of ``n = volume.shape[0]`` steps in place.
+
+    p : (N + Nb,) pressures (states, then boundaries, which are reset from ``p_boundary``).
+    m1, m2 : (N,) masses at the last two steps (history); ``started`` False: first step BE.
+    volume : (n + 1, N) node volumes at frames 0..n; frame n is the next cycle's frame 0 in
+        this cycle's numbering (the branch arrays likewise). The step from frame i to i+1
+        uses row i+1 and the hand-over ``jump[i]``; the caller renumbers the nodes after.
+    max_change : a Newton iteration changes no pressure by more than this or by more than
+        the pressure itself [Pa] (damping).
+    p_record : (n, N) pressures at each frame (output); flow_record : (n, Nb) net mass
+        inflow of each boundary node at each frame (output, kg/s).
+    Returns (most Newton iterations of a step, failed steps, total Newton iterations).
+    """
+    n = volume.shape[0] - 1
+    n_states = volume.shape[1]
+    n_total = p.shape[0]
+    nb = block_nodes.shape[0]
+    bmax = block_nodes.shape[1]
+    nbord = border_nodes.shape[0]
+    jb = np.zeros((nb, bmax, bmax))
+    cb = np.zeros((nb, bmax, nbord))
+    dbt = np.zeros((nb, nbord, bmax))
+    ee = np.zeros((nbord, nbord))
+    net = np.zeros(n_total)
+    r = np.zeros(n_states)
+    weight = np.zeros(n_states)
+    p_last = p[:n_states].copy()
+    steps_done = 2 if started else 0
+    total_iterations = 0
+    p_try = p.copy()
+    dx = np.zeros(n_states)
+    inv_omega = 1.0 / omega
+    worst = 0
+    failures = 0
+    for k in range(p_boundary.shape[0]):
+        p[n_states + k] = p_boundary[k]
+    for i in range(n):
+        inew = i + 1
+        # record the state at frame i (after the hand-over of the previous step)
+        for q in range(n_states):
+            p_record[i, q] = p[q]
+        # V_var hand-over between frame i and i+1
+        rho_sum = 0.0
+        cnt = 0
+        for q in range(n_states):
+            if jump[i, q] != 0.0:
+                rho_q, _ = density(p[q], law)
+                rho_sum += rho_q
+                cnt += 1
+        if cnt > 0:
+            rho_bar = rho_sum / cnt
+            for q in range(n_states):
+                if jump[i, q] != 0.0:
+                    dm = rho_bar * jump[i, q]
+                    m1[q] += dm
+                    m2[q] += dm
+        bdf2 = started
+        # predictor: linear extrapolation of the last two steps
+        if steps_done >= 2:
+            for q in range(n_states):
+                dp_last = p[q] - p_last[q]
+                p_last[q] = p[q]
+                if abs(dp_last) < max_change:
+                    p[q] += dp_last
+        else:
+            for q in range(n_states):
+                p_last[q] = p[q]
+        for it in range(max_newton):
+            total_iterations += 1
+            for q in range(n_total):
+                net[q] = 0.0
+            jb[:] = 0.0
+            cb[:] = 0.0
+            dbt[:] = 0.0
+            ee[:] = 0.0
+            _branch_flows(inew, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alpha,
+                          p_ref, n_states, net, True, node_block, node_local, jb, cb, dbt, ee,
+                          inv_omega)
+            for q in range(n_states):
+                rho_q, drho_q = density(p[q], law)
+                v = volume[inew, q]
+                if bdf2:
+                    r[q] = (3.0 * rho_q * v - 4.0 * m1[q] + m2[q]) / (2.0 * step) - net[q] * inv_omega
+                    dd = 3.0 * drho_q * v / (2.0 * step)
+                else:
+                    r[q] = (rho_q * v - m1[q]) / step - net[q] * inv_omega
+                    dd = drho_q * v / step
+                _add(q, q, dd, node_block, node_local, n_states, jb, cb, dbt, ee)
+                weight[q] = 1.0 / dd
+            norm0 = 0.0
+            for q in range(n_states):
+                norm0 += (r[q] * weight[q]) ** 2
+            norm0 = math.sqrt(norm0)
+            _solve_block_arrow(jb, cb, dbt, ee, r, block_nodes, block_size, border_nodes, dx)
+            big = 0.0
+            scale = 1.0
+            for q in range(n_states):
+                if abs(dx[q]) > big:
+                    big = abs(dx[q])
+                allowed = max(max_change, abs(p[q]))   # damped Newton: at most doubling
+                if abs(dx[q]) * scale > allowed:
+                    scale = allowed / abs(dx[q])
+            if not (big == big):  # NaN
+                failures += 1
+                break
+            # backtracking: halve the step until the residual falls (orifices make Newton cycle)
+            for _ls in range(5 if big > LINE_SEARCH_ABOVE else 0):
+                for q in range(n_total):
+                    p_try[q] = p[q]
+                for q in range(n_states):
+                    p_try[q] = p[q] - scale * dx[q]
+                norm1 = _residual_norm(inew, p_try, law, rho_ref, oa, ob, ok, odpt, la, lb, lg,
+                                       lq, visc_alpha, p_ref, n_states, net, node_block,
+                                       node_local, jb, cb, dbt, ee, inv_omega, volume, m1, m2,
+                                       bdf2, step, weight)
+                if norm1 < (1.0 - 1e-4 * scale) * norm0 or norm0 == 0.0:
+                    break
+                scale *= 0.5
+            if big <= LINE_SEARCH_ABOVE:
+                for q in range(n_states):
+                    p_try[q] = p[q] - scale * dx[q]
+            for q in range(n_states):
+                p[q] = p_try[q]
+            if big < newton_tol:
+                if it + 1 > worst:
+                    worst = it + 1
+                break
+        else:
+            failures += 1
+        # shift the history
+        for q in range(n_states):
+            rho_q, _ = density(p[q], law)
+            m2[q] = m1[q]
+            m1[q] = rho_q * volume[inew, q]
+        started = True
+        steps_done += 1
+        # boundary inflows at the new frame (kg/s), for the balance and the delivery flow
+        for q in range(n_total):
+            net[q] = 0.0
+        _branch_flows(inew, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alpha,
+                      p_ref, n_states, net, False, node_block, node_local, jb, cb, dbt, ee,
+                      inv_omega)
+        for k in range(n_total - n_states):
+            flow_record[inew % n, k] = net[n_states + k]
+    return worst, failures, total_iterations
+
+
+__all__ = ["density", "integrate_cycle"]
