@@ -1,0 +1,45 @@
+"""``gearpump lp FILE``: the lumped-parameter fluid model at the pump's operating point."""
+
+from __future__ import annotations
+
+from gearpump.cli.common import (
+    add_pump_arguments,
+    checked_outputs_then_pump,
+    print_json_with_files,
+    show_progress,
+)
+
+
+def register(subparsers):
+    p = subparsers.add_parser(
+        "lp", help="LP fluid model: tooth-space pressures, volumetric efficiency, ripple")
+    add_pump_arguments(p)
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="tooth-space pressure vs angle for both gears, and the delivery ripple "
+                        "with its spectrum")
+    p.add_argument("--out", metavar="FILE.nc", help="save the result as NetCDF")
+    p.add_argument("--no-cache", action="store_true",
+                   help="recompute the geometry tables instead of reading the cache")
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from gearpump.results.lp import run_summary_lines
+    from gearpump.studies.lp import run_lp
+
+    pump = checked_outputs_then_pump(args, args.file)
+    result = run_lp(pump, progress=show_progress() and not args.json,
+                    use_cache=not args.no_cache)
+    written = []
+    if args.out:
+        written.append(result.save(args.out))
+    if args.plot:
+        written.extend(result.plot(args.plot))
+    if args.json:
+        return print_json_with_files(result.to_dict(), written)
+    print(pump.pump.name)
+    for line in run_summary_lines(result):
+        print(line)
+    for path in written:
+        print(f"  wrote {path}")
+    return 0

@@ -1,0 +1,192 @@
+"""Result of the LP fluid model at one operating point: an xarray Dataset with units in
+``attrs``, saved as NetCDF, with its own figures (thesis Fig. 28 style)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from gearpump.results.io import write_atomic
+
+#: keys of ``gearpump lp --json`` (issue #4 contract; extend, do not rename)
+REQUIRED_JSON_KEYS = ("volumetric_efficiency", "mean_outlet_flow_m3_s", "theoretical_flow_m3_s",
+                      "outlet_pressure_ripple_pa", "mass_balance_error", "wall_time_s")
+
+
+class LPResult:
+    """Tooth-space pressures, delivery flow and ripple over the periodic mesh cycle."""
+
+    def __init__(self, dataset: xr.Dataset):
+        self.dataset = dataset
+
+    @classmethod
+    def from_solution(cls, sol, pump) -> LPResult:
+        from gearpump.lp.postprocess import summarise
+
+        s = summarise(sol)
+        net, tables = sol.network, sol.tables
+        n = tables.n_steps
+        z1, z2 = tables.teeth
+        zc = net.cvs_per_slice
+        step = tables.step
+        theta = np.arange(n) * step
+        p_cv = sol.pressures[:, :zc]   # slice 0 (the only one for spur gears)
+        if net.n_slices > 1:
+            p_cv = sol.pressures[:, :net.n_slices * zc].reshape(n, net.n_slices, zc).mean(axis=1)
+        # one physical space of each gear over a revolution of the driving gear
+        cyc = np.arange(z1)
+        rev_drive = np.concatenate([p_cv[:, c % z1] for c in cyc])
+        rev_driven = np.concatenate([p_cv[:, z1 + (-c) % z2] for c in cyc])
+        ang_drive = np.concatenate([tables.space_angle[:, c % z1] for c in cyc])
+        ang_driven = np.concatenate([tables.space_angle[:, z1 + (-c) % z2] for c in cyc])
+        theta_rev = np.arange(z1 * n) * step
+
+        def var(dims, data, units, long_name):
+            return (dims, np.asarray(data), {"units": units, "long_name": long_name})
+
+        leak = s["leakage_m3_s"]
+        attrs = {
+            "volumetric_efficiency": s["volumetric_efficiency"],
+            "mean_outlet_flow_m3_s": s["mean_outlet_flow_m3_s"],
+            "theoretical_flow_m3_s": s["theoretical_flow_m3_s"],
+            "outlet_pressure_ripple_pa": s["outlet_pressure_ripple_pa"],
+            "line_pressure_ripple_pa": s["line_pressure_ripple_pa"],
+            "mean_outlet_pressure_pa": s["mean_outlet_pressure_pa"],
+            "mass_balance_error": sol.mass_balance_error,
+            "wall_time_s": sol.wall_time,
+            "preprocessing_time_s": sol.preprocessing_time,
+            "converged": int(sol.converged),
+            "cycles": int(sol.cycles),
+            "periodic_change": sol.periodic_change,
+            "periodic_tolerance": pump.lp.periodic_tolerance,
+            "newton_iterations_per_step": sol.newton_iterations / max(1, sol.cycles * n),
+            "mesh_frequency_hz": s["mesh_frequency_hz"],
+            "ripple_fundamental_hz": s["ripple_fundamental_hz"],
+            "peak_pressure_pa": s["peak_pressure_pa"],
+            "min_pressure_pa": s["min_pressure_pa"],
+            "cavitating": int(s["cavitating"]),
+            "floor_pressure_pa": sol.oil.floor_pressure,
+            "displacement_m3_per_rev": sol.displacement,
+            "speed_rad_per_s": sol.speed,
+            "inlet_pressure_pa": sol.inlet_pressure,
+            "outlet_pressure_pa": sol.outlet_pressure,
+            "angular_step_rad": step,
+            "axial_slices": int(net.n_slices),
+            "delivery": pump.lp.delivery if net.line_node >= 0 or pump.lp.delivery == "pressure"
+            else "pressure",
+            "oil": sol.oil.name,
+            "teeth": [int(z1), int(z2)],
+            "pump": pump.pump.name,
+            **{f"leakage_{k}_m3_s": v for k, v in leak.items()},
+        }
+        ds = xr.Dataset(
+            data_vars={
+                "cv_pressure": var(("theta", "cv"), p_cv, "Pa",
+                                   "pressure of each tooth-space CV (local numbering)"),
+                "cv_volume": var(("theta", "cv"), net.volume[:n, :zc] * net.n_slices, "m^3",
+                                 "CV volume (all slices)"),
+                "outlet_pressure": var("theta", s["outlet_pressure"], "Pa", "outlet chamber pressure"),
+                "line_pressure": var("theta", s["line_pressure"], "Pa", "delivery-line pressure"),
+                "delivery_flow": var("theta", s["delivery_flow"], "m^3/s",
+                                     "instantaneous delivery flow (load)"),
+                "pump_flow": var("theta", s["flow_into_outlet"], "m^3/s",
+                                 "flow from the tooth spaces into the outlet chamber"),
+                "space_pressure_drive": var("theta_rev", rev_drive, "Pa",
+                                            "pressure of one driving-gear space over a revolution"),
+                "space_pressure_driven": var("theta_rev", rev_driven, "Pa",
+                                             "pressure of one driven-gear space"),
+                "space_angle_drive": var("theta_rev", ang_drive, "rad",
+                                         "its centre angle from the line of centres (+ inlet)"),
+                "space_angle_driven": var("theta_rev", ang_driven, "rad", "likewise, driven gear"),
+                "ripple_harmonic": var("harmonic", s["ripple_harmonics_pa"], "Pa",
+                                       "amplitude of the outlet-pressure harmonics of z1 n"),
+            },
+            coords={
+                "theta": ("theta", theta, {"units": "rad", "long_name": "driving-gear angle"}),
+                "theta_rev": ("theta_rev", theta_rev, {"units": "rad"}),
+                "cv": np.arange(zc),
+                "harmonic": ("harmonic", np.arange(1, len(s["ripple_harmonics_pa"]) + 1),
+                             {"units": "1", "long_name": "multiple of the mesh frequency"}),
+            },
+            attrs=attrs,
+        )
+        return cls(ds)
+
+    def to_dict(self) -> dict:
+        a = self.dataset.attrs
+        keys = REQUIRED_JSON_KEYS + (
+            "line_pressure_ripple_pa", "mean_outlet_pressure_pa", "converged", "cycles",
+            "periodic_change", "periodic_tolerance", "mesh_frequency_hz", "ripple_fundamental_hz",
+            "peak_pressure_pa", "min_pressure_pa", "cavitating", "displacement_m3_per_rev",
+            "preprocessing_time_s", "newton_iterations_per_step")
+        out = {k: a[k] for k in keys}
+        out["converged"] = bool(out["converged"])
+        out["cavitating"] = bool(out["cavitating"])
+        out["leakage_m3_s"] = {k[len("leakage_"):-len("_m3_s")]: a[k] for k in a
+                               if k.startswith("leakage_") and k.endswith("_m3_s")}
+        out["ripple_harmonics_pa"] = [float(v) for v in self.dataset["ripple_harmonic"].values]
+        return out
+
+    def save(self, path):
+        return write_atomic(path, lambda p: self.dataset.to_netcdf(p, engine="h5netcdf"))
+
+    @classmethod
+    def load(cls, path) -> LPResult:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            return cls(ds.load())
+
+    def plot(self, path) -> list:
+        """Fig. 28-style tooth-space pressures, and the delivery ripple with its spectrum."""
+        import matplotlib.pyplot as plt
+
+        from gearpump.plotting import save_figure
+
+        ds = self.dataset
+        a = ds.attrs
+        fig, axes = plt.subplots(3, 1, figsize=(8, 9))
+        for name, style in (("drive", "-"), ("driven", "--")):
+            ang = np.degrees(np.mod(ds[f"space_angle_{name}"].values, 2 * np.pi))
+            order = np.argsort(ang)
+            axes[0].plot(ang[order], ds[f"space_pressure_{name}"].values[order] / 1e5, style,
+                         label=f"{name} gear")
+        axes[0].set_xlabel("tooth-space angle from the line of centres [deg] (inlet → outlet)")
+        axes[0].set_ylabel("pressure [bar]")
+        axes[0].legend(fontsize=8)
+        deg = np.degrees(ds["theta"].values)
+        axes[1].plot(deg, ds["outlet_pressure"].values / 1e5, label="outlet chamber")
+        axes[1].plot(deg, ds["line_pressure"].values / 1e5, label="delivery line")
+        axes[1].set_xlabel("driving-gear angle over one mesh cycle [deg]")
+        axes[1].set_ylabel("pressure [bar]")
+        axes[1].legend(fontsize=8)
+        f = ds["harmonic"].values * a["mesh_frequency_hz"]
+        axes[2].bar(f, ds["ripple_harmonic"].values / 1e5, width=0.4 * a["mesh_frequency_hz"])
+        axes[2].set_xlabel("frequency [Hz]")
+        axes[2].set_ylabel("ripple amplitude [bar]")
+        for ax in axes:
+            ax.grid(True, alpha=0.3)
+        fig.suptitle(f"{a['pump']}: LP model, η_v = {a['volumetric_efficiency']:.4f}, "
+                     f"ripple {a['outlet_pressure_ripple_pa'] / 1e5:.3f} bar p-p")
+        fig.tight_layout()
+        return [save_figure(fig, path)]
+
+
+def run_summary_lines(result: LPResult) -> list[str]:
+    a = result.dataset.attrs
+    return [
+        f"  volumetric efficiency     {a['volumetric_efficiency']:.5f}",
+        f"  mean delivery flow        {a['mean_outlet_flow_m3_s'] * 6e4:.5f} L/min "
+        f"(theoretical {a['theoretical_flow_m3_s'] * 6e4:.5f})",
+        f"  outlet ripple (p-p)       {a['outlet_pressure_ripple_pa'] / 1e5:.4f} bar at "
+        f"{a['ripple_fundamental_hz']:.1f} Hz",
+        f"  peak / min CV pressure    {a['peak_pressure_pa'] / 1e5:.3f} / "
+        f"{a['min_pressure_pa'] / 1e5:.4f} bar",
+        f"  periodic state            {'reached' if a['converged'] else 'NOT reached'} after "
+        f"{a['cycles']} mesh cycles (change {a['periodic_change']:.1e})",
+        f"  mass balance error        {a['mass_balance_error']:.1e}",
+        f"  wall time                 {a['wall_time_s']:.2f} s",
+    ]
+
+
+__all__ = ["LPResult", "REQUIRED_JSON_KEYS", "math"]
