@@ -46,7 +46,8 @@ class LPInput(_Section):
     discharge_coefficients: DischargeCoefficients = Field(
         default_factory=DischargeCoefficients, description="C_d per connection type.")
     transition_reynolds: Annotated[_PlainNumber, _within(0.0)] = Field(
-        10.0, description="Laminar-turbulent transition Reynolds number of the orifices [-].")
+        700.0, description="Laminar-turbulent transition Reynolds number of the orifices [-] "
+                           "(700 = C_d x the critical flow number 1000 of LMS Amesim).")
     axial_slices: Annotated[_Count, _within(1, 64, low_inclusive=True, high_inclusive=True)] = Field(
         8, description="Axial slices of a helical pair, each with its own CVs [-]; 1-64 "
                        "(spur pairs use one).")

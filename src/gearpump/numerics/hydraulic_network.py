@@ -333,67 +333,81 @@ def integrate_cycle(p, m1, m2, started, volume, jump, law, rho_ref, oa, ob, ok, 
         else:
             for q in range(n_states):
                 p_last[q] = p[q]
-        for it in range(max_newton):
-            total_iterations += 1
-            for q in range(n_total):
-                net[q] = 0.0
-            jb[:] = 0.0
-            cb[:] = 0.0
-            dbt[:] = 0.0
-            ee[:] = 0.0
-            _branch_flows(inew, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alpha,
-                          p_ref, n_states, net, True, node_block, node_local, jb, cb, dbt, ee,
-                          inv_omega)
-            for q in range(n_states):
-                rho_q, drho_q = density(p[q], law)
-                v = volume[inew, q]
-                if bdf2:
-                    r[q] = (3.0 * rho_q * v - 4.0 * m1[q] + m2[q]) / (2.0 * step) - net[q] * inv_omega
-                    dd = 3.0 * drho_q * v / (2.0 * step)
-                else:
-                    r[q] = (rho_q * v - m1[q]) / step - net[q] * inv_omega
-                    dd = drho_q * v / step
-                _add(q, q, dd, node_block, node_local, n_states, jb, cb, dbt, ee)
-                weight[q] = 1.0 / dd
-            norm0 = 0.0
-            for q in range(n_states):
-                norm0 += (r[q] * weight[q]) ** 2
-            norm0 = math.sqrt(norm0)
-            _solve_block_arrow(jb, cb, dbt, ee, r, block_nodes, block_size, border_nodes, dx)
-            big = 0.0
-            scale = 1.0
-            for q in range(n_states):
-                if abs(dx[q]) > big:
-                    big = abs(dx[q])
-                allowed = max(max_change, abs(p[q]))   # damped Newton: at most doubling
-                if abs(dx[q]) * scale > allowed:
-                    scale = allowed / abs(dx[q])
-            if not (big == big):  # NaN
-                failures += 1
-                break
-            # backtracking: halve the step until the residual falls (orifices make Newton cycle)
-            for _ls in range(5 if big > LINE_SEARCH_ABOVE else 0):
+        converged_step = False
+        last_dx = 0.0
+        for _attempt in range(2):
+            for it in range(max_newton):
+                total_iterations += 1
                 for q in range(n_total):
-                    p_try[q] = p[q]
+                    net[q] = 0.0
+                jb[:] = 0.0
+                cb[:] = 0.0
+                dbt[:] = 0.0
+                ee[:] = 0.0
+                _branch_flows(inew, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alpha,
+                              p_ref, n_states, net, True, node_block, node_local, jb, cb, dbt, ee,
+                              inv_omega)
                 for q in range(n_states):
-                    p_try[q] = p[q] - scale * dx[q]
-                norm1 = _residual_norm(inew, p_try, law, rho_ref, oa, ob, ok, odpt, la, lb, lg,
-                                       lq, visc_alpha, p_ref, n_states, net, node_block,
-                                       node_local, jb, cb, dbt, ee, inv_omega, volume, m1, m2,
-                                       bdf2, step, weight)
-                if norm1 < (1.0 - 1e-4 * scale) * norm0 or norm0 == 0.0:
+                    rho_q, drho_q = density(p[q], law)
+                    v = volume[inew, q]
+                    if bdf2:
+                        r[q] = (3.0 * rho_q * v - 4.0 * m1[q] + m2[q]) / (2.0 * step) - net[q] * inv_omega
+                        dd = 3.0 * drho_q * v / (2.0 * step)
+                    else:
+                        r[q] = (rho_q * v - m1[q]) / step - net[q] * inv_omega
+                        dd = drho_q * v / step
+                    _add(q, q, dd, node_block, node_local, n_states, jb, cb, dbt, ee)
+                    weight[q] = 1.0 / dd
+                norm0 = 0.0
+                for q in range(n_states):
+                    norm0 += (r[q] * weight[q]) ** 2
+                norm0 = math.sqrt(norm0)
+                _solve_block_arrow(jb, cb, dbt, ee, r, block_nodes, block_size, border_nodes, dx)
+                big = 0.0
+                scale = 1.0
+                big_q = 0
+                for q in range(n_states):
+                    if abs(dx[q]) > big:
+                        big = abs(dx[q])
+                        big_q = q
+                    allowed = max(max_change, abs(p[q]))   # damped Newton: at most doubling
+                    if abs(dx[q]) * scale > allowed:
+                        scale = allowed / abs(dx[q])
+                if not (big == big):  # NaN: give up this attempt
                     break
-                scale *= 0.5
-            if big <= LINE_SEARCH_ABOVE:
+                # a correction that flips sign without shrinking is an orifice cycle: halve it
+                if it > 0 and dx[big_q] * last_dx < 0.0 and abs(dx[big_q]) > 0.5 * abs(last_dx):
+                    scale *= 0.5
+                last_dx = dx[big_q]
+                # backtracking: halve the step until the residual falls (orifices make Newton cycle)
+                for _ls in range(5 if big > LINE_SEARCH_ABOVE else 0):
+                    for q in range(n_total):
+                        p_try[q] = p[q]
+                    for q in range(n_states):
+                        p_try[q] = p[q] - scale * dx[q]
+                    norm1 = _residual_norm(inew, p_try, law, rho_ref, oa, ob, ok, odpt, la, lb, lg,
+                                           lq, visc_alpha, p_ref, n_states, net, node_block,
+                                           node_local, jb, cb, dbt, ee, inv_omega, volume, m1, m2,
+                                           bdf2, step, weight)
+                    if norm1 < (1.0 - 1e-4 * scale) * norm0 or norm0 == 0.0:
+                        break
+                    scale *= 0.5
+                if big <= LINE_SEARCH_ABOVE:
+                    for q in range(n_states):
+                        p_try[q] = p[q] - scale * dx[q]
                 for q in range(n_states):
-                    p_try[q] = p[q] - scale * dx[q]
-            for q in range(n_states):
-                p[q] = p_try[q]
-            if big < newton_tol:
-                if it + 1 > worst:
-                    worst = it + 1
+                    p[q] = p_try[q]
+                if big < newton_tol:
+                    if it + 1 > worst:
+                        worst = it + 1
+                    converged_step = True
+                    break
+            if converged_step:
                 break
-        else:
+            # the predicted start failed: retry from the last state
+            for q in range(n_states):
+                p[q] = p_last[q]
+        if not converged_step:
             failures += 1
         # shift the history
         for q in range(n_states):

@@ -199,11 +199,12 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
                                net.linear_b, net.linear_g, net.linear_q0, oil.pressure_viscosity,
                                oil.reference_pressure, p_boundary, net.node_block, net.node_local,
                                net.block_nodes, net.block_size, net.border_nodes, step, omega,
-                               lp.newton_tolerance, 60, 0.2 * scale, p_record, flow_record)
+                               lp.newton_tolerance, 200 if cycles <= 2 else 60, 0.2 * scale,
+                               p_record, flow_record)
         worst = max(worst, int(w))
         iterations += int(its)
-        failures += int(f)
-        if failures or not np.all(np.isfinite(p)):
+        failures = int(f)   # of this cycle: a later cycle may recover from the start-up
+        if not np.all(np.isfinite(p)):
             break
         if p_prev is not None:
             change = float(np.max(np.abs(p_record - p_prev))) / scale
@@ -219,7 +220,7 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
         if bar is not None:
             bar.update(1)
             bar.set_postfix(change=f"{change:.1e}")
-        if change < lp.periodic_tolerance:
+        if change < lp.periodic_tolerance and not failures:
             converged = True
             break
         p_prev = p_record.copy()

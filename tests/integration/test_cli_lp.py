@@ -1,0 +1,54 @@
+"""CLI contract of issue #4: ``gearpump lp FILE --json``."""
+
+import json
+from pathlib import Path
+
+import pytest
+import xarray as xr
+
+from gearpump.cli.main import main
+from gearpump.results.lp import REQUIRED_JSON_KEYS, LPResult
+
+ROOT = Path(__file__).resolve().parents[2]
+CH3 = ROOT / "examples" / "ch3_table6.toml"
+
+
+@pytest.fixture(autouse=True)
+def _private_cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("GEARPUMP_CACHE", str(tmp_path / "cache"))
+
+
+def run(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_lp_json_contract(capsys, tmp_path):
+    code, out, err = run(capsys, "lp", CH3, "--json", "--set", 'kinematics.angular_step="1 deg"',
+                         "--plot", tmp_path / "lp.png", "--out", tmp_path / "lp.nc")
+    assert code == 0, err
+    d = json.loads(out)
+    for key in REQUIRED_JSON_KEYS:
+        assert isinstance(d[key], float), key
+    assert 0.9 < d["volumetric_efficiency"] < 1.01
+    assert d["mean_outlet_flow_m3_s"] == pytest.approx(
+        d["volumetric_efficiency"] * d["theoretical_flow_m3_s"], rel=1e-12)
+    assert (tmp_path / "lp.png").stat().st_size > 10_000
+    loaded = LPResult.load(tmp_path / "lp.nc")
+    assert loaded.to_dict()["volumetric_efficiency"] == d["volumetric_efficiency"]
+    with xr.open_dataset(tmp_path / "lp.nc", engine="h5netcdf") as ds:
+        assert ds["cv_pressure"].attrs["units"] == "Pa"
+        assert ds["delivery_flow"].attrs["units"] == "m^3/s"
+
+
+def test_lp_bad_input_is_one_line_and_exit_2(capsys):
+    code, out, err = run(capsys, "lp", CH3, "--set", 'lp.discharge_coefficients.port=1.5')
+    assert code == 2
+    assert err.strip().count("\n") == 0
+    assert "lp.discharge_coefficients.port" in err and "1.5" in err
+
+
+def test_lp_refuses_an_unwritable_output_before_computing(capsys, tmp_path):
+    code, out, err = run(capsys, "lp", CH3, "--out", tmp_path / "missing" / "x.nc")
+    assert code == 2 and "does not exist" in err
