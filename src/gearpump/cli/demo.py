@@ -57,6 +57,35 @@ def _dynamics_section(out: Path, overrides) -> list[str]:
     return lines + [f"- file: `{Path(p).name}`" for p in files] + [""]
 
 
+DEMO_LP_PUMP = "ch3_table6.toml"
+
+
+def _lp_section(out: Path, overrides) -> list[str]:
+    """One LP operating point of the Table 6 pump: pressures, efficiency, ripple."""
+    from gearpump.config import load_pump_file
+    from gearpump.studies.lp import run_lp
+
+    pump = load_pump_file(example_path(DEMO_LP_PUMP), overrides=overrides)
+    result = run_lp(pump, progress=show_progress())
+    files = [result.save(out / "ch3_lp.nc")]
+    files += result.plot(out / "ch3_lp_pressures.png")
+    d = result.to_dict()
+    print(f"{pump.pump.name}: LP model eta_v {d['volumetric_efficiency']:.4f} in "
+          f"{d['wall_time_s']:.2f} s")
+    lines = [f"## LP fluid model: {pump.pump.name}", "",
+             f"- operating point: {pump.operating.speed * 30 / 3.141592653589793:.0f} rpm, "
+             f"{(pump.operating.outlet_pressure - pump.operating.inlet_pressure) / 1e5:.1f} bar",
+             f"- volumetric efficiency: {d['volumetric_efficiency']:.5f}",
+             f"- delivery flow: {d['mean_outlet_flow_m3_s'] * 6e4:.4f} L/min "
+             f"(theoretical {d['theoretical_flow_m3_s'] * 6e4:.4f} L/min)",
+             f"- outlet pressure ripple: {d['outlet_pressure_ripple_pa'] / 1e5:.3f} bar peak to "
+             f"peak, fundamental {d['ripple_fundamental_hz']:.1f} Hz",
+             f"- peak tooth-space pressure: {d['peak_pressure_pa'] / 1e5:.1f} bar",
+             f"- periodic state after {d['cycles']} mesh cycles, mass balance error "
+             f"{d['mass_balance_error']:.1e}, {d['wall_time_s']:.2f} s"]
+    return lines + [f"- file: `{Path(p).name}`" for p in files] + [""]
+
+
 def register(subparsers):
     p = subparsers.add_parser("demo", help="run the example pumps and write a report folder")
     p.add_argument("--out", default="gearpump-report", metavar="DIR",
@@ -100,6 +129,7 @@ def run(args) -> int:
         lines += [f"- file: `{p.name}`" for p in files] + [""]
         print(f"{pump.pump.name}: displacement {d['displacement_m3_per_rev'] * 1e6:.4f} cm^3/rev")
     lines += _dynamics_section(out, args.overrides)
+    lines += _lp_section(out, args.overrides)
     write_text_atomic(out / "report.md", "\n".join(lines) + "\n")
     print(f"report written to {out.resolve()}")
     return 0

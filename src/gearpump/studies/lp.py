@@ -107,7 +107,7 @@ COARSE_STEP = math.radians(1.0)
 
 def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None = None,
              use_cache: bool = True, initial: np.ndarray | None = None,
-             sequencing: bool = True) -> LPSolution:
+             sequencing: bool = True, initial_load: float | None = None) -> LPSolution:
     """Run the LP model of ``pump`` at its operating point to the periodic steady state.
 
     With ``sequencing`` (and an angular step finer than :data:`COARSE_STEP`) the periodic
@@ -125,7 +125,7 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
         lp_pre = first.preprocessing_time
     else:
         lp_pre = 0.0
-        initial_load = math.nan
+        initial_load = math.nan if initial_load is None else initial_load
     pair = gear_pair_from_input(pump.gears)
     op = pump.operating
     lp = pump.lp
