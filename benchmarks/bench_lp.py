@@ -5,7 +5,8 @@
    any second run on a geometry; the cold pre-processing time is printed separately).
 2. A straightforward ``scipy.integrate.solve_ivp(method="BDF")`` implementation of the same
    equations (same network, same tables, Python right-hand side, finite-difference
-   Jacobian, rtol 1e-6, atol 1 Pa), one call per frame interval with the V_var hand-over applied between calls,
+   Jacobian, rtol 1e-6, atol 1 Pa), one call per frame interval with the V_var hand-over
+   applied between calls,
    started from the same state and run for the same number of mesh cycles as the package's
    fine run. Both give eta_v from the load flow of the last cycle; they must agree within
    0.1 percentage point.

@@ -130,9 +130,10 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
     op = pump.operating
     lp = pump.lp
     grooves = relief_groove_polygons(pump, pair)
+    t_tables0 = time.perf_counter()
     if tables is None:
         tables = cached_cycle_tables(pair, pump, grooves, use_cache=use_cache, progress=progress)
-    t_tables = time.perf_counter() - t_start + lp_pre
+    t_tables = time.perf_counter() - t_tables0 + lp_pre
     oil = oil_state(pump.oil, op.temperature, op.inlet_pressure)
     disp = displacement_closed_form(pair)
     omega = op.speed
