@@ -85,6 +85,18 @@ def _add(row, col, val, node_block, node_local, n_states, jb, cb, db, ee):
 
 
 @njit(cache=True)
+def _add_branch(a, b, dma, dmb, node_block, node_local, n_states, jb, cb, db, ee):
+    """Jacobian of a branch carrying mdot from a to b (residual R = storage - inflow/omega):
+    row a gets +d(mdot)/dP, row b gets -d(mdot)/dP; ``dma``, ``dmb`` already / omega."""
+    if a < n_states:
+        _add(a, a, dma, node_block, node_local, n_states, jb, cb, db, ee)
+        _add(a, b, dmb, node_block, node_local, n_states, jb, cb, db, ee)
+    if b < n_states:
+        _add(b, a, -dma, node_block, node_local, n_states, jb, cb, db, ee)
+        _add(b, b, -dmb, node_block, node_local, n_states, jb, cb, db, ee)
+
+
+@njit(cache=True)
 def _branch_flows(i, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alpha, p_ref,
                   n_states, net, want_jac, node_block, node_local, jb, cb, db, ee, inv_omega):
     """Net mass inflow of every node at frame ``i`` (into ``net``); Jacobian of -net/omega."""
@@ -114,13 +126,8 @@ def _branch_flows(i, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alp
                 dma += drho_up * q
             else:
                 dmb += drho_up * q
-            # residual R = ... - net/omega: row a gets +mdot/omega, row b gets -mdot/omega
-            if a < n_states:
-                _add(a, a, dma * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
-                _add(a, b, dmb * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
-            if b < n_states:
-                _add(b, a, -dma * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
-                _add(b, b, -dmb * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
+            _add_branch(a, b, dma * inv_omega, dmb * inv_omega, node_block, node_local,
+                        n_states, jb, cb, db, ee)
     for c in range(la.shape[1]):
         a = la[i, c]
         if a < 0:
@@ -145,12 +152,8 @@ def _branch_flows(i, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alp
                 dma += drho_up * q
             else:
                 dmb += drho_up * q
-            if a < n_states:
-                _add(a, a, dma * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
-                _add(a, b, dmb * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
-            if b < n_states:
-                _add(b, a, -dma * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
-                _add(b, b, -dmb * inv_omega, node_block, node_local, n_states, jb, cb, db, ee)
+            _add_branch(a, b, dma * inv_omega, dmb * inv_omega, node_block, node_local,
+                        n_states, jb, cb, db, ee)
 
 
 @njit(cache=True)
