@@ -52,3 +52,26 @@ def test_lp_bad_input_is_one_line_and_exit_2(capsys):
 def test_lp_refuses_an_unwritable_output_before_computing(capsys, tmp_path):
     code, out, err = run(capsys, "lp", CH3, "--out", tmp_path / "missing" / "x.nc")
     assert code == 2 and "does not exist" in err
+
+
+BEARING_ARGS = ["--diameter", "20 mm", "--length", "20 mm", "--radial-clearance", "20 um",
+                "--viscosity", "18 mPa*s", "--speed", "3020 rpm"]
+
+
+def test_bearing_json_contract(capsys):
+    code, out, err = run(capsys, "bearing", *BEARING_ARGS, "--load", "2 kN", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    for key in ("eccentricity_ratio", "attitude_angle_deg", "min_film_thickness_m",
+                "sommerfeld_number"):
+        assert isinstance(d[key], float), key
+    assert 0 < d["eccentricity_ratio"] < 1
+    assert len(d["stiffness_n_per_m"]) == 2 and len(d["damping_ns_per_m"][1]) == 2
+
+
+@pytest.mark.parametrize(("option", "value", "needle"), [
+    ("--load", "200 kN", "too high"), ("--load", "2 m", "force"), ("--load", "-2 kN", "> 0")])
+def test_bearing_bad_input(capsys, option, value, needle):
+    args = [a for a in BEARING_ARGS]
+    code, out, err = run(capsys, "bearing", *args, option, value)
+    assert code == 2 and err.count("\n") == 1 and needle in err
