@@ -46,6 +46,8 @@ def _load(path: Path) -> CycleTables:
             v = data[f.name]
             if f.name in ("step",):
                 v = float(v)
+            elif f.name == "in_window":
+                v = v.astype(bool)
             elif f.name == "n_steps":
                 v = int(v)
             elif f.name in ("teeth",):

@@ -53,6 +53,8 @@ class FrameCells:
     port_length: dict               # (g, s) -> (outlet [m], inlet [m])
     groove_area: dict               # (g, s) -> (outlet groove [m^2], inlet groove [m^2])
     min_throat: float               # smallest open throat [m] (nan when none)
+    load: dict = None               # (g, s) -> (2, 3): per gear, (a_x, a_y, a_T) per unit
+    #                                 pressure and facewidth: F = p b (a_x, a_y), T = p b a_T
 
 
 def _tooth_tip(tpl: MeshTemplates, gear: int, angle: float) -> np.ndarray:
@@ -298,9 +300,47 @@ def analyse_frame(tpl: MeshTemplates, theta1: float, arcs: dict, grooves: tuple 
         for key in rkeys:
             groove_area[key] = (float(shapely.intersection(merged[key], grooves[0]).area),
                                 float(shapely.intersection(merged[key], grooves[1]).area))
+    load = _load_influence(tpl, reg, merged)
     return FrameCells(area=area, throats=throats, interfaces=interfaces, port_length=port_length,
+                      load=load,
                       groove_area=groove_area,
                       min_throat=min(open_widths) if open_widths else math.nan)
+
+
+def _load_influence(tpl: MeshTemplates, reg, merged: dict) -> dict:
+    """Force and torque per unit pressure and facewidth that each CV exerts on each gear.
+
+    A uniform pressure :math:`p` on an open piece of a gear's outline, traversed
+    counter-clockwise round the gear from :math:`\\mathbf s` to :math:`\\mathbf e`, gives
+    :math:`\\mathbf F = -p\\,b\\int\\mathbf n\\,ds = p\\,b\\,(-(e_y-s_y),\\;e_x-s_x)` and
+    :math:`T_z = p\\,b\\,(|\\mathbf e-\\mathbf O|^2-|\\mathbf s-\\mathbf O|^2)/2` about the gear
+    centre :math:`\\mathbf O` (the end-point identity of loads/boundary.py): only the end
+    points of each wetted piece matter.
+    """
+    from shapely.geometry.polygon import orient
+
+    out = {key: np.zeros((2, 3)) for key in merged}
+    centres = ((0.0, 0.0), (tpl.pair.center_distance, 0.0))
+    for g, body in ((0, reg.body1), (1, reg.body2)):
+        ring = orient(body, 1.0).exterior
+        strip = ring.buffer(1e-8, quad_segs=1)
+        total = ring.length
+        ox, oy = centres[g]
+        for key, geom in merged.items():
+            wet = shapely.intersection(geom.boundary, strip)
+            for piece in shapely.get_parts(shapely.line_merge(wet) if wet.geom_type not in (
+                    "LineString", "Point") else wet):
+                if piece.geom_type != "LineString" or piece.length < 1e-9:
+                    continue
+                c = np.asarray(piece.coords)
+                a, b = c[0], c[-1]
+                da, db = ring.project(Point(*a)), ring.project(Point(*b))
+                if (db - da) % total > 0.5 * total:   # traversed clockwise: swap
+                    a, b = b, a
+                out[key][g] += (-(b[1] - a[1]), b[0] - a[0],
+                                0.5 * ((b[0] - ox) ** 2 + (b[1] - oy) ** 2
+                                       - (a[0] - ox) ** 2 - (a[1] - oy) ** 2))
+    return out
 
 
 def _shared_length(edge_a, edge_b) -> float:

@@ -38,7 +38,7 @@ from gearpump.kinematics.analysis import with_minimum_backlash
 from gearpump.kinematics.mesh_frame import build_templates
 from gearpump.lp.mesh_cells import analyse_frame, port_arcs
 
-TABLES_VERSION = 1
+TABLES_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -62,6 +62,8 @@ class CycleTables:
     link_width: np.ndarray      # (n, M)
     link_kind: np.ndarray       # (n, M) int
     jump: np.ndarray            # (n, Z)
+    load: np.ndarray            # (n, Z, 2, 3) force/torque influence on each gear (mesh window)
+    in_window: np.ndarray       # (n, Z) bool: the CV was divided geometrically in this frame
     min_throat: np.ndarray      # (n,)
     full_area: tuple[float, float]
     tip_land: tuple[float, float]          # tip land arc length [m]
@@ -201,6 +203,8 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
     g_out = np.zeros((n, big_z))
     g_in = np.zeros((n, big_z))
     min_throat = np.full(n, np.nan)
+    load = np.zeros((n, big_z, 2, 3))
+    in_window = np.zeros((n, big_z), dtype=bool)
     links = []
     in_range = (set(s % z1 for s in tpl.teeth1[:-1]), set(s % z2 for s in tpl.teeth2[:-1]))
 
@@ -213,6 +217,9 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
         cells = analyse_frame(tpl, theta, arcs, grooves)
         for key, value in cells.area.items():
             area[i, q_of(key)] = value
+            in_window[i, q_of(key)] = True
+        for key, value in cells.load.items():
+            load[i, q_of(key)] += value
         for key, (lo, li) in cells.port_length.items():
             p_out[i, q_of(key)] = lo
             p_in[i, q_of(key)] = li
@@ -275,5 +282,6 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
                        covered_arc=covered, tip_sealed=tip_sealed, tip_angle=tip_angle,
                        space_angle=space_angle,
                        link_a=la, link_b=lb, link_width=lw, link_kind=lk, jump=jump,
+                       load=load, in_window=in_window,
                        min_throat=min_throat, full_area=(full[0], full[1]),
                        tip_land=(lands[0], lands[1]), mid_thickness=(mids[0], mids[1]))

@@ -56,6 +56,7 @@ class LPSolution:
     outlet_pressure: float
     wall_time: float
     preprocessing_time: float
+    slice_shifts: tuple = (0,)
 
 
 def relief_groove_polygons(pump: PumpInput, pair) -> tuple[Polygon, Polygon] | None:
@@ -245,7 +246,7 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
                       converged=converged, periodic_change=change, newton_failures=failures,
                       max_newton=worst, newton_iterations=iterations, mass_balance_error=balance,
                       load_k=float(ok[0, net.load_column]) if net.load_column >= 0 else math.nan,
-                      orifice_k=ok,
+                      orifice_k=ok, slice_shifts=shifts,
                       speed=omega, displacement=disp, inlet_pressure=op.inlet_pressure,
                       outlet_pressure=op.outlet_pressure,
                       wall_time=time.perf_counter() - t_start, preprocessing_time=t_tables)

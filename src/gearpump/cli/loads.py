@@ -1,0 +1,52 @@
+"""``gearpump loads FILE``: pressure force and torque on both gears from the LP pressures."""
+
+from __future__ import annotations
+
+from gearpump.cli.common import (
+    add_pump_arguments,
+    checked_outputs_then_pump,
+    print_json_with_files,
+    show_progress,
+)
+
+
+def register(subparsers):
+    p = subparsers.add_parser("loads", help="pressure force and torque on both gears (CM, PM1)")
+    add_pump_arguments(p)
+    p.add_argument("--method", choices=("CM", "PM1"), default="CM",
+                   help="CM: current method (CV pressures on their own flanks); PM1: the mesh "
+                        "ignored (thesis §3.4.4)")
+    p.add_argument("--plot", metavar="FILE.png", help="force, direction and torque vs angle "
+                                                       "(the other method dashed)")
+    p.add_argument("--out", metavar="FILE.nc", help="save the loads as NetCDF")
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from gearpump.lp.loads import gear_loads
+    from gearpump.results.loads import LoadsResult
+    from gearpump.studies.geometry import gear_pair_from_input
+    from gearpump.studies.lp import solve_lp
+
+    pump = checked_outputs_then_pump(args, args.file)
+    sol = solve_lp(pump, progress=show_progress() and not args.json)
+    pair = gear_pair_from_input(pump.gears)
+    result = LoadsResult.from_loads(gear_loads(sol, pair, args.method), sol, pair, pump)
+    written = []
+    if args.out:
+        written.append(result.save(args.out))
+    if args.plot:
+        other = "PM1" if args.method == "CM" else "CM"
+        other_result = LoadsResult.from_loads(gear_loads(sol, pair, other), sol, pair, pump)
+        written.extend(result.plot(args.plot, others=(other_result,)))
+    d = result.to_dict()
+    if args.json:
+        return print_json_with_files(d, written)
+    print(f"{pump.pump.name}: pressure loads ({d['method']})")
+    for g in (0, 1):
+        fx, fy = d["mean_force_n"][g]
+        print(f"  gear {g + 1}: mean force ({fx:.2f}, {fy:.2f}) N, max |F| "
+              f"{d['max_force_magnitude_n'][g]:.2f} N, mean torque {d['mean_torque_nm'][g]:.4f} N m")
+    for path in written:
+        print(f"  wrote {path}")
+    return 0

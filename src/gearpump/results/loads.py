@@ -1,0 +1,91 @@
+"""Pressure loads on both gears over a mesh cycle (thesis §3.4, Figs 27-29): an xarray
+Dataset with units in ``attrs``, saved as NetCDF, plotted."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from gearpump.results.io import write_atomic
+
+
+class LoadsResult:
+    def __init__(self, dataset: xr.Dataset):
+        self.dataset = dataset
+
+    @classmethod
+    def from_loads(cls, loads: dict, sol, pair, pump) -> LoadsResult:
+        n = sol.tables.n_steps
+        theta = np.arange(n) * sol.tables.step
+        dp = sol.outlet_pressure - sol.inlet_pressure
+        scale = dp * pair.facewidth * np.array(pair.tip_radius)
+        f = loads["force"]
+        mag = np.hypot(f[..., 0], f[..., 1])
+        ds = xr.Dataset(
+            data_vars={
+                "force": (("theta", "gear", "xy"), f, {"units": "N", "long_name":
+                          "pressure force on each gear, pump frame"}),
+                "torque": (("theta", "gear"), loads["torque"], {"units": "N m", "long_name":
+                           "pressure torque about each gear centre, counter-clockwise +"}),
+                "force_magnitude": (("theta", "gear"), mag, {"units": "N"}),
+                "force_angle": (("theta", "gear"), np.arctan2(f[..., 1], f[..., 0]),
+                                {"units": "rad", "long_name": "direction from the x axis"}),
+                "normalised_force": (("theta", "gear"), mag / scale[None, :],
+                                     {"units": "1", "long_name": "|F| / (dP b r_a)"}),
+            },
+            coords={"theta": ("theta", theta, {"units": "rad"}), "gear": [1, 2],
+                    "xy": ["x", "y"]},
+            attrs={"method": loads["method"], "pump": pump.pump.name,
+                   "pressure_difference_pa": dp, "facewidth_m": pair.facewidth,
+                   "conventions": "x along the line of centres (O1 -> O2), y towards the inlet"},
+        )
+        return cls(ds)
+
+    def to_dict(self) -> dict:
+        ds = self.dataset
+        f = ds["force"].values
+        t = ds["torque"].values
+        mag = ds["force_magnitude"].values
+        return {
+            "method": ds.attrs["method"],
+            "mean_force_n": f.mean(axis=0).tolist(),
+            "mean_torque_nm": t.mean(axis=0).tolist(),
+            "max_force_magnitude_n": mag.max(axis=0).tolist(),
+            "force_magnitude_ripple_n": np.ptp(mag, axis=0).tolist(),
+            "torque_ripple_nm": np.ptp(t, axis=0).tolist(),
+            "mean_normalised_force": ds["normalised_force"].values.mean(axis=0).tolist(),
+            "mean_force_angle_deg": np.degrees(np.arctan2(f.mean(0)[:, 1], f.mean(0)[:, 0])).tolist(),
+        }
+
+    def save(self, path):
+        return write_atomic(path, lambda p: self.dataset.to_netcdf(p, engine="h5netcdf"))
+
+    @classmethod
+    def load(cls, path) -> LoadsResult:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            return cls(ds.load())
+
+    def plot(self, path, others=()) -> list:
+        import matplotlib.pyplot as plt
+
+        from gearpump.plotting import save_figure
+
+        fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+        for result, style in ((self, "-"),) + tuple(zip(others, ("--", ":"))):
+            ds = result.dataset
+            deg = np.degrees(ds["theta"].values)
+            for g in (0, 1):
+                label = f"gear {g + 1}, {ds.attrs['method']}"
+                axes[0].plot(deg, ds["force_magnitude"].values[:, g], style, label=label)
+                axes[1].plot(deg, np.degrees(ds["force_angle"].values[:, g]), style, label=label)
+                axes[2].plot(deg, ds["torque"].values[:, g], style, label=label)
+        axes[0].set_ylabel("|F| [N]")
+        axes[1].set_ylabel("force direction [deg]")
+        axes[2].set_ylabel("torque [N m]")
+        axes[2].set_xlabel("driving-gear angle over one mesh cycle [deg]")
+        for ax in axes:
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7)
+        fig.suptitle(f"{self.dataset.attrs['pump']}: pressure loads")
+        fig.tight_layout()
+        return [save_figure(fig, path)]

@@ -1,0 +1,70 @@
+"""Pressure loads from the LP pressures (issue #5, CM and PM1)."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from gearpump.config import load_pump_file
+from gearpump.lp.loads import gear_loads
+from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.lp import solve_lp
+
+
+@pytest.fixture(scope="module")
+def solution(tmp_path_factory):
+    mp = pytest.MonkeyPatch()
+    mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache")))
+    pump = load_pump_file("examples/ch3_table6.toml", ['kinematics.angular_step="1 deg"'])
+    sol = solve_lp(pump)
+    yield sol, gear_pair_from_input(pump.gears)
+    mp.undo()
+
+
+@pytest.mark.parametrize("method", ["CM", "PM1"])
+def test_uniform_pressure_gives_no_net_load(solution, method):
+    sol, pair = solution
+    uniform = dataclasses.replace(sol, pressures=np.full_like(sol.pressures, 30e5))
+    loads = gear_loads(uniform, pair, method)
+    scale = 30e5 * pair.facewidth * pair.tip_radius[0]
+    assert np.abs(loads["force"]).max() < 2e-3 * scale
+    if method == "CM":
+        assert np.abs(loads["torque"]).max() < 2e-3 * scale * pair.tip_radius[0]
+
+
+def test_gear_torque_power_equals_the_fluid_boundary_work(solution):
+    """Virtual work: the power the gears give through the pressure torques equals the work of
+    the CV pressures on their changing volumes, sum P (-dV/dt)."""
+    sol, pair = solution
+    loads = gear_loads(sol, pair, "CM")
+    z1, z2 = pair.teeth
+    omega = sol.speed
+    gear_power = -(loads["torque"][:, 0].mean() * omega
+                   - loads["torque"][:, 1].mean() * omega * z1 / z2)
+    net, n = sol.network, sol.tables.n_steps
+    zc = net.cvs_per_slice
+    dv = net.volume[1:n + 1, :zc] - net.volume[:n, :zc] - net.jump[:, :zc]
+    p_mid = 0.5 * (sol.pressures[:, :zc] + np.roll(sol.pressures[:, :zc], -1, axis=0))
+    fluid_power = -np.sum(p_mid * dv) * omega / (2 * math.pi / z1)
+    assert gear_power == pytest.approx(fluid_power, rel=0.02)
+    # and both exceed the ideal pumping power dP Q_th (trapping and compression losses)
+    ideal = (sol.outlet_pressure - sol.inlet_pressure) * sol.displacement * omega / (2 * math.pi)
+    assert gear_power > ideal
+
+
+def test_pressure_pushes_both_gears_towards_the_inlet(solution):
+    sol, pair = solution
+    f = gear_loads(sol, pair, "CM")["force"].mean(axis=0)
+    assert f[0, 1] > 0 and f[1, 1] > 0            # +y: the inlet side
+    assert f[0, 0] < 0 < f[1, 0]                  # and apart along the line of centres
+    # symmetric pair: mirror-image mean forces within 10 %
+    assert abs(f[0, 0]) == pytest.approx(abs(f[1, 0]), rel=0.1)
+
+
+def test_pm1_torque_is_the_classical_formula(solution):
+    sol, pair = solution
+    t = gear_loads(sol, pair, "PM1")["torque"]
+    dp = sol.outlet_pressure - sol.inlet_pressure
+    expected = dp * pair.facewidth * (pair.tip_radius[0] ** 2 - pair.operating_pitch_radius[0] ** 2) / 2
+    np.testing.assert_allclose(t[:, 0], -expected, rtol=1e-12)
