@@ -75,3 +75,33 @@ def test_bearing_bad_input(capsys, option, value, needle):
     args = [a for a in BEARING_ARGS]
     code, out, err = run(capsys, "bearing", *args, option, value)
     assert code == 2 and err.count("\n") == 1 and needle in err
+
+
+def test_lp_micromotion_json_contract(capsys):
+    code, out, err = run(capsys, "lp", CH3, "--micromotion", "--json", "--set",
+                         'kinematics.angular_step="1 deg"')
+    assert code == 0, err
+    d = json.loads(out)
+    for key in ("eccentricity_ratio", "min_film_thickness_m", "min_tip_clearance_m"):
+        assert len(d[key]) == 2 and all(isinstance(v, float) for v in d[key]), key
+    assert d["micromotion_converged"] is True
+
+
+def test_lp_micromotion_needs_bearings(capsys, tmp_path):
+    text = CH3.read_text()
+    start = text.index("[bearings]")
+    end = text.index("[operating]")
+    pump = tmp_path / "no_bearings.toml"
+    pump.write_text(text[:start] + text[end:])
+    code, out, err = run(capsys, "lp", pump, "--micromotion", "--set",
+                         'kinematics.angular_step="1 deg"')
+    assert code == 2 and err.count("\n") == 1 and "bearings" in err
+
+
+def test_loads_json_contract(capsys, tmp_path):
+    code, out, err = run(capsys, "loads", CH3, "--method", "PM1", "--json", "--set",
+                         'kinematics.angular_step="1 deg"', "--plot", tmp_path / "l.png")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["method"] == "PM1" and len(d["mean_force_n"]) == 2
+    assert (tmp_path / "l.png").stat().st_size > 10_000

@@ -18,6 +18,9 @@ def register(subparsers):
                    help="tooth-space pressure vs angle for both gears, and the delivery ripple "
                         "with its spectrum")
     p.add_argument("--out", metavar="FILE.nc", help="save the result as NetCDF")
+    p.add_argument("--micromotion", action="store_true",
+                   help="couple the LP model with the gear-centre motion on the journal "
+                        "bearings ([bearings] section) and the tip clearances")
     p.add_argument("--no-cache", action="store_true",
                    help="recompute the geometry tables instead of reading the cache")
     p.set_defaults(run=run)
@@ -28,8 +31,13 @@ def run(args) -> int:
     from gearpump.studies.lp import run_lp
 
     pump = checked_outputs_then_pump(args, args.file)
-    result = run_lp(pump, progress=show_progress() and not args.json,
-                    use_cache=not args.no_cache)
+    if args.micromotion:
+        from gearpump.studies.micromotion import run_micromotion
+
+        result = run_micromotion(pump, progress=show_progress() and not args.json).result
+    else:
+        result = run_lp(pump, progress=show_progress() and not args.json,
+                        use_cache=not args.no_cache)
     written = []
     if args.out:
         written.append(result.save(args.out))

@@ -26,6 +26,18 @@ class DischargeCoefficients(_Section):
     load: _Coefficient = Field(0.65, description="Load orifice at the end of the line [-].")
 
 
+class BearingsInput(_Section):
+    """Journal bearings of both gears (section ``[bearings]``): each gear runs in two plain
+    bushings, one on each side, of the same size."""
+
+    diameter: Annotated[float, _quantity("m"), _within(0.0)] = Field(
+        description="Journal diameter D [m]; > 0.")
+    length: Annotated[float, _quantity("m"), _within(0.0)] = Field(
+        description="Length L of one bushing [m]; > 0.")
+    radial_clearance: Annotated[float, _quantity("m"), _within(0.0)] = Field(
+        description="Radial clearance C of a bushing [m]; > 0.")
+
+
 class LPInput(_Section):
     """Lumped-parameter fluid model (section ``[lp]``)."""
 
@@ -56,8 +68,14 @@ class LPInput(_Section):
                           "mesh cycle, relative to the outlet-inlet pressure difference [-].")
     max_cycles: Annotated[_Count, _within(2, 100000, low_inclusive=True, high_inclusive=True)] = Field(
         2000, description="Most mesh cycles to reach the periodic state [-].")
+    micromotion_tolerance: Annotated[float, _quantity("m"), _within(0.0)] = Field(
+        2e-7, description="Coupled solution: largest change of a gear-centre position between "
+                          "two iterations [m].")
+    micromotion_iterations: Annotated[_Count, _within(1, 100, low_inclusive=True,
+                                                      high_inclusive=True)] = Field(
+        30, description="Most LP / loads / bearings iterations of the coupled solution [-].")
     newton_tolerance: Annotated[float, _quantity("Pa"), _within(0.0)] = Field(
         1e-3, description="Newton iterations stop when no pressure changes by more [Pa].")
 
 
-__all__ = ["DischargeCoefficients", "LPInput"]
+__all__ = ["BearingsInput", "DischargeCoefficients", "LPInput"]

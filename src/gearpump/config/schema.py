@@ -487,7 +487,7 @@ class PumpInfo(_Section):
 
 
 from gearpump.config.dynamics_schema import DynamicsInput  # noqa: E402  (uses the helpers above)
-from gearpump.config.lp_schema import LPInput  # noqa: E402
+from gearpump.config.lp_schema import BearingsInput, LPInput  # noqa: E402
 
 
 class PumpInput(_Section):
@@ -505,6 +505,8 @@ class PumpInput(_Section):
     dynamics: DynamicsInput = Field(
         default_factory=DynamicsInput, description="Chapter 2 dynamic model.")
     lp: LPInput = Field(default_factory=LPInput, description="Chapter 3 lumped-parameter model.")
+    bearings: BearingsInput | None = Field(
+        None, description="Journal bearings (needed for the gear micromotion).")
     source: str = Field("<dict>", description='Pump-file path, or "<dict>".')
 
     @classmethod

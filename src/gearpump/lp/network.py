@@ -110,6 +110,18 @@ class NetworkInputs:
     transition_reynolds: float
     density: float                          # reference [kg/m^3]
     viscosity: float                        # reference dynamic [Pa s]
+    eccentricity: np.ndarray | None = None  # (n, 2 gears, 2) gear-centre offsets [m], pump frame
+    min_tip_gap: float = 1e-6               # [m] floor of the tip gap (tip touching the bore)
+
+
+def tip_gaps(radial_clearance, eccentricity, angle_from_centre_line, gear):
+    """Tip gap [m] at a tooth whose angle from the line of centres is given (+ towards the
+    inlet), for gear-centre offsets ``eccentricity`` (..., 2) [m]; first order in e/r_a:
+    :math:`h = c_r - \\mathbf e\\cdot\\hat{\\mathbf r}(\\alpha)` with the polar angle
+    :math:`\\alpha = \\varphi` (gear 1) or :math:`\\pi - \\varphi` (gear 2)."""
+    alpha = angle_from_centre_line if gear == 0 else math.pi - angle_from_centre_line
+    return (radial_clearance - eccentricity[..., 0] * np.cos(alpha)
+            - eccentricity[..., 1] * np.sin(alpha))
 
 
 def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LPNetwork:
@@ -158,8 +170,17 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
                        z1 + (local_of[None, :] - cyc[:, None]) % z2)          # (n, Zc)
         rows = frame_t[:, None]
         base = sl * zc
-        h_of = np.where(gear_of == 0, h_tip[0], h_tip[1])[None, :]
-        volume[:, base:base + zc] = b_l * (tables.area[rows, col] + h_of * tables.covered_arc[rows, col])
+        h_of = np.where(gear_of == 0, h_tip[0], h_tip[1])[None, :] * np.ones((n, 1))
+        h_tooth = h_of.copy()
+        if inp.eccentricity is not None:
+            for g, sel in ((0, gear_of == 0), (1, gear_of == 1)):
+                e = inp.eccentricity[:, g, :][:, None, :]
+                h_of[:, sel] = tip_gaps(h_tip[g], e, tables.space_angle[rows, col][:, sel], g)
+                h_tooth[:, sel] = tip_gaps(h_tip[g], e, tables.tip_angle[rows, col][:, sel], g)
+            h_of = np.maximum(h_of, inp.min_tip_gap)
+            h_tooth = np.maximum(h_tooth, inp.min_tip_gap)
+        volume[:, base:base + zc] = b_l * (tables.area[rows, col]
+                                           + h_of * tables.covered_arc[rows, col])
         jump[:, base:base + zc] = b_l * tables.jump[rows, col]
         states = base + np.arange(zc)[None, :].repeat(n, axis=0)
         # ports
@@ -222,7 +243,7 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
             sealed = tables.tip_sealed[rows[:, 0], col[:, q]]
             land = tables.tip_land[g]
             active = sealed > MIN_SEALED_FRACTION * land
-            h = h_tip[g]
+            h = h_tooth[:, q]
             g_tip = np.where(active, b_l * h ** 3 / (12.0 * inp.viscosity
                                                       * np.maximum(sealed, 1e-12)), 0.0)
             q_tip = np.where(active, 0.5 * b_l * h * omega[g] * ra[g] * sealed / land, 0.0)

@@ -127,6 +127,13 @@ class LPResult:
         out["leakage_m3_s"] = {k[len("leakage_"):-len("_m3_s")]: a[k] for k in a
                                if k.startswith("leakage_") and k.endswith("_m3_s")}
         out["ripple_harmonics_pa"] = [float(v) for v in self.dataset["ripple_harmonic"].values]
+        if a.get("micromotion"):
+            for key in ("eccentricity_ratio", "min_film_thickness_m", "min_tip_clearance_m"):
+                out[key] = [float(v) for v in np.atleast_1d(a[key])]
+            out["volumetric_efficiency_centred"] = a["volumetric_efficiency_centred"]
+            out["micromotion_iterations"] = int(a["micromotion_iterations"])
+            out["micromotion_residual_m"] = a["micromotion_residual_m"]
+            out["micromotion_converged"] = bool(a["micromotion_converged"])
         return out
 
     def save(self, path):

@@ -108,7 +108,8 @@ COARSE_STEP = math.radians(1.0)
 
 def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None = None,
              use_cache: bool = True, initial: np.ndarray | None = None,
-             sequencing: bool = True, initial_load: float | None = None) -> LPSolution:
+             sequencing: bool = True, initial_load: float | None = None,
+             eccentricity: np.ndarray | None = None) -> LPSolution:
     """Run the LP model of ``pump`` at its operating point to the periodic steady state.
 
     With ``sequencing`` (and an angular step finer than :data:`COARSE_STEP`) the periodic
@@ -160,7 +161,7 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
         outlet_volume=v_out, line_volume=v_line, line_area=math.pi * lp.line_diameter ** 2 / 4,
         load_area=load_area, cd_port=cd.port, cd_groove=cd.groove, cd_mesh=cd.mesh,
         cd_line=cd.line, cd_load=cd.load, transition_reynolds=lp.transition_reynolds,
-        density=oil.density, viscosity=oil.viscosity)
+        density=oil.density, viscosity=oil.viscosity, eccentricity=eccentricity)
     net = build_network(pair, tables, inputs)
     n = tables.n_steps
     n_states = net.n_states

@@ -1,0 +1,212 @@
+"""Gear micromotion coupled with the LP model (thesis §3.3 Eqn 34 and the missing §3.6).
+
+At every angular frame each gear is in quasi-static balance in the plane (4 DOF in all):
+
+.. math:: \\mathbf F_{p,i} + \\mathbf F_{m,i} + \\mathbf F_{b,i}(\\mathbf e_i) = \\mathbf 0
+
+- :math:`\\mathbf F_{p,i}`: pressure force from the LP pressures (CM, :mod:`gearpump.lp.loads`);
+- :math:`\\mathbf F_{m,i}`: mesh force along the line of action. Its size follows from the
+  moment balance of the driven gear, :math:`T_{p,2} + (\\mathbf r_c - \\mathbf O_2)\\times
+  F_m\\hat{\\mathbf u} = 0` (thesis Eqns 36-40 without mesh friction: the hydro-mechanical
+  loss of the mesh is neglected); gear 1 gets the reaction;
+- :math:`\\mathbf F_{b,i}`: the film forces of the two bushings of the gear, each carrying half,
+  from the fast corrected model (:mod:`gearpump.bearings.analytic`, static: the squeeze terms
+  are dropped, as in a quasi-static balance).
+
+Given the load on a bushing, its eccentricity ratio solves :math:`|\\bar F(\\varepsilon)| =
+W/(\\mu\\omega R^3L/C^2)` and the journal centre lies at the attitude angle from the load, in
+the gear's sense of rotation. The casing bore is taken concentric with the bushings, so the
+gear-centre offset :math:`\\mathbf e_i` changes the tip gaps,
+:math:`h = c_r - \\mathbf e_i\\cdot\\hat{\\mathbf r}` (:func:`gearpump.lp.network.tip_gaps`).
+
+Coupled solution (designed here: §3.6 is not in the text): LP with centred gears -> loads ->
+bearing equilibrium at every frame -> tip gaps -> LP again, starting from the previous
+pressures, until no gear-centre position changes by more than ``lp.micromotion_tolerance``
+between two iterations (the reported residual). Positions are under-relaxed by one half
+after the first iteration.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from gearpump.bearings.analytic import corrected_force
+from gearpump.config.schema import PumpInput
+from gearpump.errors import InputError
+from gearpump.lp.loads import gear_loads
+from gearpump.lp.network import tip_gaps
+from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.lp import solve_lp
+
+#: under-relaxation of the gear-centre positions between coupled iterations
+RELAXATION = 0.5
+
+
+def mesh_forces(pair, torque):
+    """Mesh force on (gear 1, gear 2) [N], (n, 2, 2), from the driven gear's moment balance."""
+    u = np.asarray(pair.line_of_action_direction(), dtype=float)
+    p = np.asarray(pair.path_of_contact["P"], dtype=float)
+    r = p - np.array([pair.center_distance, 0.0])
+    arm = r[0] * u[1] - r[1] * u[0]                 # torque on gear 2 of a unit force +u
+    f_m = -torque[:, 1] / arm
+    on2 = f_m[:, None] * u[None, :]
+    return np.stack([-on2, on2], axis=1), f_m
+
+
+def bushing_positions(load, speed, sense, diameter, length, clearance, viscosity):
+    """Journal-centre offsets [m] (n, 2) and eccentricity ratios for the load (n, 2) [N] on one
+    bushing; ``sense`` +1 counter-clockwise rotation, -1 clockwise."""
+    w = np.hypot(load[:, 0], load[:, 1])
+    r = 0.5 * diameter
+    target = w / (viscosity * abs(speed) * r ** 3 * length / clearance ** 2)
+    lo = np.full_like(w, 1e-6)
+    hi = np.full_like(w, 0.98)
+    ld = length / diameter
+    for _ in range(60):        # vectorised bisection on |F(eps)| = target (monotone)
+        mid = 0.5 * (lo + hi)
+        fr, ft = corrected_force(mid, ld)
+        big = np.hypot(fr, ft) > target
+        hi = np.where(big, mid, hi)
+        lo = np.where(big, lo, mid)
+    eps = 0.5 * (lo + hi)
+    fr, ft = corrected_force(eps, ld)
+    attitude = np.arctan2(ft, -fr)
+    beta = np.arctan2(load[:, 1], load[:, 0])
+    ang = beta + sense * attitude
+    e = eps * clearance
+    return np.stack([e * np.cos(ang), e * np.sin(ang)], axis=1), eps
+
+
+def accelerate(x, gx, history, depth: int = 4, mixing: float = RELAXATION):
+    """One Anderson-accelerated step of the fixed point x = G(x) (Walker & Ni 2011): the next
+    iterate mixes the last ``depth`` iterates to make their residuals G(x) - x smallest."""
+    f = (gx - x).ravel()
+    history.append((x.ravel().copy(), f.copy()))
+    del history[:-(depth + 1)]
+    if len(history) < 2:
+        return x + mixing * (gx - x)
+    xs = np.array([h[0] for h in history])
+    fs = np.array([h[1] for h in history])
+    df = np.diff(fs, axis=0).T
+    dx = np.diff(xs, axis=0).T
+    gamma = np.linalg.lstsq(df, f, rcond=None)[0]
+    step = x.ravel() + mixing * f - (dx + mixing * df) @ gamma
+    return step.reshape(x.shape)
+
+
+@dataclass(frozen=True)
+class MicromotionResult:
+    result: object                 # LPResult of the coupled solution
+    centred: object                # LPResult with centred gears
+    eccentricity: np.ndarray       # (n, 2, 2) gear-centre offsets [m]
+    eccentricity_ratio: np.ndarray  # (n, 2)
+    min_tip_clearance: np.ndarray  # (2,)
+    iterations: int
+    residual: float
+    converged: bool
+
+
+def _positions(sol, pair, pump, speeds, viscosity):
+    """Gear-centre offsets (n, 2, 2) and bushing eccentricity ratios (n, 2) for the loads of
+    an LP solution."""
+    brg = pump.bearings
+    loads = gear_loads(sol, pair, "CM")
+    f_mesh, _ = mesh_forces(pair, loads["torque"])
+    n = sol.tables.n_steps
+    new = np.zeros((n, 2, 2))
+    ratio = np.zeros((n, 2))
+    for g, sense in ((0, 1.0), (1, -1.0)):
+        applied = 0.5 * (loads["force"][:, g] + f_mesh[:, g])   # per bushing
+        new[:, g], ratio[:, g] = bushing_positions(applied, speeds[g], sense, brg.diameter,
+                                                   brg.length, brg.radial_clearance, viscosity)
+    if np.any(ratio >= 0.979):
+        raise InputError("bearings.radial_clearance", f"{brg.radial_clearance * 1e6:.4g} um",
+                         "the bushings cannot carry the load: the journal would touch "
+                         "(eccentricity ratio above 0.98); enlarge them or lower the pressure")
+    return new, ratio
+
+
+def _to_grid(values, n_new):
+    """Periodic linear interpolation of per-frame values (n, ...) onto n_new frames."""
+    n = values.shape[0]
+    x_old = np.arange(n + 1) / n
+    x_new = np.arange(n_new) / n_new
+    flat = values.reshape(n, -1)
+    ext = np.vstack([flat, flat[:1]])
+    out = np.stack([np.interp(x_new, x_old, ext[:, k]) for k in range(flat.shape[1])], axis=1)
+    return out.reshape((n_new,) + values.shape[1:])
+
+
+def run_micromotion(pump: PumpInput, progress: bool = False) -> MicromotionResult:
+    """The coupled solution. With a step finer than 0.75 deg the coupling iterates on a 1 deg
+    grid first (cheap), then on the fine grid from the interpolated positions."""
+    from gearpump.fluid.properties import oil_state
+    from gearpump.results.lp import LPResult
+
+    if pump.bearings is None:
+        raise InputError("bearings", "<missing>", "the micromotion needs a [bearings] section "
+                         "(diameter, length, radial_clearance)")
+    t0 = time.perf_counter()
+    pair = gear_pair_from_input(pump.gears)
+    brg = pump.bearings
+    oil = oil_state(pump.oil, pump.operating.temperature, pump.operating.inlet_pressure)
+    omega = pump.operating.speed
+    speeds = (omega, omega * pair.teeth[0] / pair.teeth[1])
+    sol = solve_lp(pump, progress=progress)
+    centred = LPResult.from_solution(sol, pump)
+    residual = math.inf
+    converged = False
+    it = 0
+    ecc = np.zeros((sol.tables.n_steps, 2, 2))
+    start = None
+    if pump.kinematics.angular_step < math.radians(0.75):
+        coarse_pump = pump.model_copy(update={"kinematics": pump.kinematics.model_copy(
+            update={"angular_step": math.radians(1.0)})})
+        coarse = run_micromotion(coarse_pump)
+        ecc = _to_grid(coarse.eccentricity, sol.tables.n_steps)
+        it = coarse.iterations
+        start = ecc
+    history: list = []
+    for _ in range(pump.lp.micromotion_iterations):
+        if start is not None or it > 0:
+            sol = solve_lp(pump, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
+                           eccentricity=ecc)
+            start = None
+        it += 1
+        new, ratio = _positions(sol, pair, pump, speeds, oil.viscosity)
+        residual = float(np.max(np.abs(new - ecc)))
+        if residual < pump.lp.micromotion_tolerance:
+            converged = True
+            break
+        ecc = accelerate(ecc, new, history)
+    result = LPResult.from_solution(sol, pump)
+    tables = sol.tables
+    min_gap = []
+    for g in (0, 1):
+        z1 = tables.teeth[0]
+        cols = slice(0, z1) if g == 0 else slice(z1, z1 + tables.teeth[1])
+        sealed = tables.tip_sealed[:, cols] > 0
+        gaps = tip_gaps(pump.casing.radial_clearance[g], ecc[:, g, :][:, None, :],
+                        tables.tip_angle[:, cols], g)
+        min_gap.append(float(np.min(np.where(sealed, gaps, np.inf))))
+    ds = result.dataset
+    ds.attrs["micromotion"] = 1
+    ds.attrs["micromotion_iterations"] = it
+    ds.attrs["micromotion_residual_m"] = residual
+    ds.attrs["micromotion_converged"] = int(converged)
+    ds.attrs["volumetric_efficiency_centred"] = centred.dataset.attrs["volumetric_efficiency"]
+    ds["gear_centre_offset"] = (("theta", "gear", "xy"), ecc,
+                                {"units": "m", "long_name": "gear-centre offset from the bore "
+                                                            "centre, pump frame"})
+    ds["bearing_eccentricity_ratio"] = (("theta", "gear"), ratio, {"units": "1"})
+    ds.attrs["min_tip_clearance_m"] = min_gap
+    ds.attrs["eccentricity_ratio"] = ratio.max(axis=0).tolist()
+    ds.attrs["min_film_thickness_m"] = (brg.radial_clearance * (1 - ratio.max(axis=0))).tolist()
+    ds.attrs["wall_time_s"] = time.perf_counter() - t0
+    return MicromotionResult(result=result, centred=centred, eccentricity=ecc,
+                             eccentricity_ratio=ratio, min_tip_clearance=np.array(min_gap),
+                             iterations=it, residual=residual, converged=converged)

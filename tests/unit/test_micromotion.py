@@ -1,0 +1,69 @@
+"""Gear micromotion coupled with the LP model (issue #5): balances and the coupled solution."""
+
+import math
+
+import numpy as np
+import pytest
+
+from gearpump.bearings.analytic import corrected_force
+from gearpump.config import load_pump_file
+from gearpump.lp.network import tip_gaps
+from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.micromotion import bushing_positions, mesh_forces, run_micromotion
+
+EXAMPLE = "examples/ch3_table6.toml"
+
+
+@pytest.fixture(scope="module")
+def coupled(tmp_path_factory):
+    mp = pytest.MonkeyPatch()
+    mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache")))
+    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"'])
+    yield pump, run_micromotion(pump)
+    mp.undo()
+
+
+def test_mesh_force_arm_is_the_base_radius():
+    pair = gear_pair_from_input(load_pump_file(EXAMPLE).gears)
+    torque = np.array([[-0.2, 0.3]])
+    force, f_m = mesh_forces(pair, torque)
+    assert abs(torque[0, 1] / f_m[0]) == pytest.approx(pair.base_radius[1], rel=1e-9)
+    np.testing.assert_allclose(force[0, 0], -force[0, 1])
+
+
+def test_bushing_position_balances_its_load():
+    load = np.array([[120.0, 40.0], [-60.0, 200.0], [5.0, -3.0]])
+    d, length, c, mu, speed = 0.012, 0.010, 12e-6, 0.018, 316.0
+    for sense in (1.0, -1.0):
+        pos, eps = bushing_positions(load, speed, sense, d, length, c, mu)
+        for k in range(len(load)):
+            e = np.hypot(*pos[k])
+            assert e / c == pytest.approx(eps[k], rel=1e-9)
+            ehat = pos[k] / e
+            that = sense * np.array([-ehat[1], ehat[0]])      # +90 deg in the sense of rotation
+            fr, ft = corrected_force(eps[k], length / d)
+            film = mu * speed * (d / 2) ** 3 * length / c ** 2 * (fr * ehat + ft * that)
+            np.testing.assert_allclose(film + load[k], 0.0, atol=1e-6 * np.hypot(*load[k]))
+
+
+def test_tip_gap_follows_the_centre_offset():
+    e = np.array([3e-6, 4e-6])
+    assert tip_gaps(20e-6, np.zeros(2), 1.0, 0) == pytest.approx(20e-6)
+    phi = math.atan2(4, 3)                          # gear 1: a tooth along e
+    assert tip_gaps(20e-6, e, phi, 0) == pytest.approx(15e-6)
+    assert tip_gaps(20e-6, e, math.pi - phi, 1) == pytest.approx(15e-6)   # gear 2 mirrored
+
+
+def test_coupled_solution_converges_and_moves_the_gears_to_the_inlet(coupled):
+    pump, mm = coupled
+    assert mm.converged and mm.residual < pump.lp.micromotion_tolerance
+    mean = mm.eccentricity.mean(axis=0)
+    assert mean[0, 1] > 0 and mean[1, 1] > 0        # towards the inlet side (+y)
+    assert mean[0, 0] < 0 < mean[1, 0]              # apart, like the pressure forces
+    assert np.all((mm.eccentricity_ratio > 0) & (mm.eccentricity_ratio < 0.98))
+    assert np.all(mm.min_tip_clearance < np.array(pump.casing.radial_clearance))
+    d = mm.result.to_dict()
+    assert len(d["eccentricity_ratio"]) == 2 and len(d["min_tip_clearance_m"]) == 2
+    assert d["mass_balance_error"] < 1e-6
+    # the offsets change the efficiency, but by well under a percentage point here
+    assert abs(d["volumetric_efficiency"] - d["volumetric_efficiency_centred"]) < 0.01
