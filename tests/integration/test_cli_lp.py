@@ -105,3 +105,29 @@ def test_loads_json_contract(capsys, tmp_path):
     d = json.loads(out)
     assert d["method"] == "PM1" and len(d["mean_force_n"]) == 2
     assert (tmp_path / "l.png").stat().st_size > 10_000
+
+
+SYNTHETIC = ROOT / "examples" / "lp_tests_synthetic.csv"
+
+
+def test_validate_recovers_the_synthetic_noise(capsys, tmp_path):
+    """The shipped synthetic tests come from the model with 0.3 % flow noise: validating them
+    against the same model gives a mean error near zero and an RMS error of about 0.3 %."""
+    code, out, err = run(capsys, "validate", CH3, SYNTHETIC, "--json", "--set",
+                         'kinematics.angular_step="1 deg"', "--plot", tmp_path / "v.png")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["tests"] == 24
+    assert abs(d["mean_error"]) < 0.0015
+    assert 0.001 < d["rms_error"] < 0.005
+    s = d["sensitivity_per_m"]
+    assert s["radial_clearance_1"] < 0 and s["radial_clearance_2"] < 0
+    assert s["lateral_clearance"] < 0
+    assert (tmp_path / "v_conditions.png").stat().st_size > 10_000
+
+
+def test_validate_refuses_a_table_without_a_column(capsys, tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("sample,speed [rpm]\n1,1500\n")
+    code, out, err = run(capsys, "validate", CH3, bad)
+    assert code == 2 and err.count("\n") == 1 and "missing column" in err

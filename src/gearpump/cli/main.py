@@ -11,10 +11,10 @@ import os
 import sys
 
 from gearpump import __version__
-from gearpump.cli import bearing, check, demo, dynamics, fit_drag, geometry, loads, lp, modal
+from gearpump.cli import bearing, check, demo, dynamics, fit_drag, geometry, loads, lp, modal, validate
 from gearpump.errors import InputError
 
-SUBCOMMANDS = (check, geometry, modal, dynamics, fit_drag, lp, loads, bearing, demo)
+SUBCOMMANDS = (check, geometry, modal, dynamics, fit_drag, lp, loads, bearing, validate, demo)
 
 
 def build_parser() -> argparse.ArgumentParser:

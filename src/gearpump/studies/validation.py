@@ -1,0 +1,106 @@
+"""Measured-data validation of the LP model (thesis §3.7-3.8): a batch of nominally identical
+pumps, each with its measured clearances, tested at several speeds and pressures.
+
+Each row of the test table is simulated with its own clearances and operating point; the
+predicted volumetric efficiency is compared with the measured one,
+:math:`\\eta_v = Q/(D\\,n)`. The rows run in parallel on all cores (processes), and a
+sensitivity study gives :math:`\\partial\\eta_v/\\partial c` for each clearance by central
+differences at the pump file's nominal clearances.
+
+Table columns (units in the headers, :mod:`gearpump.config.tables`): ``sample``,
+``radial_clearance_1``, ``radial_clearance_2``, ``lateral_clearance``, ``speed``,
+``delta_p``, ``temperature``, ``flow``, optional ``torque``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from gearpump.config.schema import PumpInput
+from gearpump.config.tables import read_table
+from gearpump.kinematics.closed_form import displacement_closed_form
+from gearpump.studies.geometry import gear_pair_from_input
+
+COLUMNS = {"sample": "1", "radial_clearance_1": "m", "radial_clearance_2": "m",
+           "lateral_clearance": "m", "speed": "rad/s", "delta_p": "Pa", "temperature": "K",
+           "flow": "m^3/s"}
+OPTIONAL = {"torque": "N*m"}
+
+#: clearance step of the sensitivity study [m]
+SENSITIVITY_STEP = 2e-6
+
+
+def read_tests(path) -> dict:
+    return read_table(path, COLUMNS, OPTIONAL)
+
+
+def pump_for(pump: PumpInput, radial, lateral, speed, delta_p, temperature) -> PumpInput:
+    """The pump file's pump with one sample's clearances and one operating point."""
+    casing = pump.casing.model_copy(update={"radial_clearance": (float(radial[0]), float(radial[1])),
+                                            "lateral_clearance": float(lateral)})
+    op = pump.operating.model_copy(update={
+        "speed": float(speed), "temperature": float(temperature),
+        "outlet_pressure": pump.operating.inlet_pressure + float(delta_p)})
+    return pump.model_copy(update={"casing": casing, "operating": op})
+
+
+def _eta(job):
+    pump, micromotion = job
+    if micromotion:
+        from gearpump.studies.micromotion import run_micromotion
+
+        d = run_micromotion(pump).result.to_dict()
+    else:
+        from gearpump.studies.lp import run_lp
+
+        d = run_lp(pump).to_dict()
+    return d["volumetric_efficiency"]
+
+
+def predict(pumps, micromotion: bool = False, workers: int | None = None, progress: bool = False):
+    """Predicted eta_v of each pump, in parallel processes (one per core by default)."""
+    jobs = [(p, micromotion) for p in pumps]
+    workers = workers or min(len(jobs), os.cpu_count() or 1)
+    if workers <= 1 or len(jobs) <= 1:
+        return np.array([_eta(j) for j in jobs])
+    from tqdm import tqdm
+
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        out = list(tqdm(pool.map(_eta, jobs), total=len(jobs), disable=not progress,
+                        desc="validation", unit="point", leave=False))
+    return np.array(out)
+
+
+def run_validation(pump: PumpInput, path, micromotion: bool = False, progress: bool = False,
+                   workers: int | None = None):
+    """Predicted against measured eta_v for every row, error statistics and the sensitivity
+    of eta_v to each clearance; returns a :class:`~gearpump.results.validation.ValidationResult`."""
+    from gearpump.results.validation import ValidationResult
+
+    t = read_tests(path)
+    disp = displacement_closed_form(gear_pair_from_input(pump.gears))
+    measured = t["flow"] / (disp * t["speed"] / (2 * math.pi))
+    pumps = [pump_for(pump, (t["radial_clearance_1"][i], t["radial_clearance_2"][i]),
+                      t["lateral_clearance"][i], t["speed"][i], t["delta_p"][i],
+                      t["temperature"][i]) for i in range(len(measured))]
+    # sensitivity at the nominal clearances, mean speed of the table, largest pressure
+    nominal = pump_for(pump, pump.casing.radial_clearance, pump.casing.lateral_clearance,
+                       float(np.median(t["speed"])), float(np.max(t["delta_p"])),
+                       float(np.median(t["temperature"])))
+    h = SENSITIVITY_STEP
+    r0, l0 = nominal.casing.radial_clearance, nominal.casing.lateral_clearance
+    variants = []
+    for dr1, dr2, dl in ((h, 0, 0), (-h, 0, 0), (0, h, 0), (0, -h, 0), (0, 0, h), (0, 0, -h)):
+        casing = nominal.casing.model_copy(update={"radial_clearance": (r0[0] + dr1, r0[1] + dr2),
+                                                   "lateral_clearance": l0 + dl})
+        variants.append(nominal.model_copy(update={"casing": casing}))
+    eta = predict(pumps + variants, micromotion, workers, progress)
+    predicted, sens = eta[:len(pumps)], eta[len(pumps):]
+    sensitivity = {"radial_clearance_1": (sens[0] - sens[1]) / (2 * h),
+                   "radial_clearance_2": (sens[2] - sens[3]) / (2 * h),
+                   "lateral_clearance": (sens[4] - sens[5]) / (2 * h)}
+    return ValidationResult.build(t, measured, predicted, sensitivity, pump, micromotion)
