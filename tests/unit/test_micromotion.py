@@ -67,3 +67,18 @@ def test_coupled_solution_converges_and_moves_the_gears_to_the_inlet(coupled):
     assert d["mass_balance_error"] < 1e-6
     # the offsets change the efficiency, but by well under a percentage point here
     assert abs(d["volumetric_efficiency"] - d["volumetric_efficiency_centred"]) < 0.01
+
+
+def test_mesh_force_with_friction_balances_the_power():
+    """Shaft power x eta_HM = pumping power of the pressure torques; the drag shares the rest."""
+    pair = gear_pair_from_input(load_pump_file(EXAMPLE).gears)
+    torque = np.array([[-0.2, 0.3], [-0.1, 0.25]])
+    _, ideal = mesh_forces(pair, torque)
+    _, lossy = mesh_forces(pair, torque, hydromechanical_efficiency=0.9)
+    # friction on the driven gear needs a larger mesh force to keep it turning
+    assert np.all(np.abs(lossy) > np.abs(ideal))
+    # the extra mesh torque on gear 2 equals its share of the drag: half of (1/eta - 1) x
+    # the pumping torque (same-size gears)
+    pumping = -(torque[:, 0] - torque[:, 1])
+    extra = np.abs(lossy - ideal) * pair.base_radius[1]
+    np.testing.assert_allclose(extra, 0.5 * (1 / 0.9 - 1) * pumping, rtol=1e-9)

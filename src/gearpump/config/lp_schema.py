@@ -68,6 +68,9 @@ class LPInput(_Section):
                           "mesh cycle, relative to the outlet-inlet pressure difference [-].")
     max_cycles: Annotated[_Count, _within(2, 100000, low_inclusive=True, high_inclusive=True)] = Field(
         2000, description="Most mesh cycles to reach the periodic state [-].")
+    hydromechanical_efficiency: Annotated[_PlainNumber, _within(0.0, 1.0, high_inclusive=True)] = Field(
+        1.0, description="Hydro-mechanical efficiency eta_HM for the mesh force (thesis Eqns "
+                         "36-40) [-]; 1 neglects the drag torques (Eqn 40).")
     micromotion_tolerance: Annotated[float, _quantity("m"), _within(0.0)] = Field(
         2e-7, description="Coupled solution: largest change of a gear-centre position between "
                           "two iterations [m].")
