@@ -68,3 +68,42 @@ def test_pm1_torque_is_the_classical_formula(solution):
     dp = sol.outlet_pressure - sol.inlet_pressure
     expected = dp * pair.facewidth * (pair.tip_radius[0] ** 2 - pair.operating_pitch_radius[0] ** 2) / 2
     np.testing.assert_allclose(t[:, 0], -expected, rtol=1e-12)
+
+
+@pytest.fixture(scope="module")
+def helical(tmp_path_factory):
+    mp = pytest.MonkeyPatch()
+    mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache_h")))
+    pump = load_pump_file("examples/ch3_table6.toml", ['kinematics.angular_step="1 deg"',
+                                                       'gears.helix_angle="15 deg"',
+                                                       "lp.axial_slices=4"])
+    sol = solve_lp(pump)
+    yield sol, gear_pair_from_input(pump.gears)
+    mp.undo()
+
+
+def test_helical_loads_have_axial_and_tilting_components(helical):
+    sol, pair = helical
+    assert sol.converged and sol.mass_balance_error < 1e-6
+    loads = gear_loads(sol, pair, "CM")
+    # the slices add up, the axial force follows the screw identity, tilting is present
+    np.testing.assert_allclose(loads["force_slices"].sum(axis=1), loads["force"])
+    expected = -loads["torque"][:, 0] * math.tan(pair.helix_angle) / pair.pitch_radius[0]
+    np.testing.assert_allclose(loads["axial_force"][:, 0], expected)
+    assert np.abs(loads["tilting_torque"]).max() > 0
+    # a uniform pressure loads neither gear in any direction
+    uniform = dataclasses.replace(sol, pressures=np.full_like(sol.pressures, 30e5))
+    u = gear_loads(uniform, pair, "CM")
+    scale = 30e5 * pair.facewidth * pair.tip_radius[0]
+    assert np.abs(u["force"]).max() < 2e-3 * scale
+    assert np.abs(u["axial_force"]).max() < 2e-3 * scale
+    assert np.abs(u["tilting_torque"]).max() < 2e-3 * scale * pair.facewidth
+
+
+def test_helical_slices_smooth_the_trapping(helical, solution):
+    sol_h, _ = helical
+    sol_s, _ = solution
+    zc = 34
+    peak_h = sol_h.pressures[:, :4 * zc].max()
+    peak_s = sol_s.pressures[:, :zc].max()
+    assert peak_h < peak_s

@@ -58,12 +58,15 @@ def gear_loads(sol, pair, method: str = "CM") -> dict:
     zs = (z1, z2)
     zc = z1 + z2
     frames = np.arange(n)
-    force = np.zeros((n, 2, 2))
-    torque = np.zeros((n, 2))
+    ns = net.n_slices
+    force_sl = np.zeros((n, ns, 2, 2))
+    torque_sl = np.zeros((n, ns, 2))
     centres = ((0.0, 0.0), (pair.center_distance, 0.0))
     gear_of = np.array([0] * z1 + [1] * z2)
     local_of = np.concatenate([np.arange(z1), np.arange(z2)])
-    for sl in range(net.n_slices):
+    for sl in range(ns):
+        force = force_sl[:, sl]
+        torque = torque_sl[:, sl]
         shift = _slice_shift(sol, sl)
         frame_t = (frames + shift) % n
         cyc = (frames + shift) // n
@@ -112,9 +115,28 @@ def gear_loads(sol, pair, method: str = "CM") -> dict:
         dp = sol.outlet_pressure - sol.inlet_pressure
         for g, sense in ((0, -1.0), (1, 1.0)):
             rw = pair.operating_pitch_radius[g]
-            # the pressure torque resists the driving gear and drives the driven one
-            torque[:, g] = sense * dp * pair.facewidth * (pair.tip_radius[g] ** 2 - rw ** 2) / 2
-    return {"force": force, "torque": torque, "method": method}
+            # the pressure torque resists the rotation of each gear
+            torque_sl[:, :, g] = (sense * dp * net.slice_width[:, None].T
+                                  * (pair.tip_radius[g] ** 2 - rw ** 2) / 2)
+    force = force_sl.sum(axis=1)
+    torque = torque_sl.sum(axis=1)
+    # helical gears (thesis §3.5, derived): the toothed surfaces are helicoids, invariant under
+    # a screw motion (rotation d phi with axial shift dz = d phi r / tan beta), so the pressure
+    # does no work on it: T_z d phi + F_z dz = 0, i.e. F_z = -T_z tan(beta)/r for gear 1 and
+    # +T_z tan(beta)/r for gear 2 (opposite hand). Tilting torques about the mid-face centre
+    # from the slice forces at their axial positions zeta: T_x = sum zeta F_y, T_y = -sum zeta F_x
+    # (the moments of the axial force distribution about x and y are not included).
+    beta = pair.helix_angle
+    axial = np.zeros((n, 2))
+    tilt = np.zeros((n, 2, 2))
+    if beta != 0.0:
+        for g, sense in ((0, -1.0), (1, 1.0)):
+            axial[:, g] = sense * torque[:, g] * math.tan(beta) / pair.pitch_radius[g]
+        zeta = (np.arange(ns) + 0.5) / ns * pair.facewidth - 0.5 * pair.facewidth
+        tilt[:, :, 0] = np.einsum("l,ilg->ig", zeta, force_sl[..., 1])
+        tilt[:, :, 1] = -np.einsum("l,ilg->ig", zeta, force_sl[..., 0])
+    return {"force": force, "torque": torque, "axial_force": axial, "tilting_torque": tilt,
+            "force_slices": force_sl, "torque_slices": torque_sl, "method": method}
 
 
 def _slice_shift(sol, sl):

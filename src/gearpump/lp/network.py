@@ -78,7 +78,7 @@ class LPNetwork:
 
 
 ORIFICE_KINDS = ("port_outlet", "port_inlet", "groove_outlet", "groove_inlet", "mesh", "line",
-                 "load")
+                 "load", "axial")
 LINEAR_KINDS = ("tip", "lateral")
 
 
@@ -255,6 +255,15 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
                 q_lat = faces * h_lat * omega[g] * (ra[g] ** 2 - rf[g] ** 2) / 4.0
                 lcols.append((np.full(n, ahead), np.full(n, base + q), np.full(n, g_lat),
                               np.full(n, q_lat), LINEAR_KINDS.index("lateral")))
+    # helical slices: each tooth space is one channel along the axis; neighbouring slices of
+    # a space are joined through its cross-section (an orifice of C_d = 1 and that area)
+    for sl in range(ns - 1):
+        a_nodes = sl * zc + np.arange(zc)
+        area = np.minimum(volume[:n, a_nodes], volume[:n, a_nodes + zc]) / b_l
+        k, dpt = k_and_dpt(area, 1.0, np.sqrt(4 * area / math.pi))
+        for q in range(zc):
+            ocols.append((np.full(n, a_nodes[q]), np.full(n, a_nodes[q] + zc), k[:, q], dpt[:, q],
+                          ORIFICE_KINDS.index("axial")))
     # delivery line and load
     line_column = len(ocols)
     k, dpt = k_and_dpt(inp.line_area, inp.cd_line, math.sqrt(4 * inp.line_area / math.pi))
@@ -298,12 +307,13 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
     lg = np.vstack([lg, lg[:1]])
     lq = np.vstack([lq, lq[:1]])
     lkind = np.vstack([lkind, lkind[:1]])
-    # block-arrow layout: one block per slice, the chambers on the border
-    block_nodes = np.arange(n_cv).reshape(ns, zc)
-    block_size = np.full(ns, zc)
+    # block-arrow layout: the tooth-space CVs in one dense block, the chambers on the border
+    # (with axial links all slices form one block)
+    block_nodes = np.arange(n_cv).reshape(1, n_cv)
+    block_size = np.full(1, n_cv)
     border = np.arange(n_cv, n_states)
-    node_block = np.concatenate([np.repeat(np.arange(ns), zc), np.full(len(border), -1)])
-    node_local = np.concatenate([np.tile(np.arange(zc), ns), np.arange(len(border))])
+    node_block = np.concatenate([np.zeros(n_cv, dtype=np.int64), np.full(len(border), -1)])
+    node_local = np.concatenate([np.arange(n_cv), np.arange(len(border))])
     return LPNetwork(n_slices=ns, cvs_per_slice=zc, z1=z1, z2=z2, n_states=n_states,
                      outlet_node=outlet, line_node=line, inlet_node=inlet, end_node=end,
                      volume=volume, jump=jump, orifice_a=oa, orifice_b=ob, orifice_k=ok,
