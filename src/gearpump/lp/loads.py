@@ -34,11 +34,18 @@ def _chord(centre, radius, a0, a1):
     return -(ey - sy), ex - sx
 
 
+_TEMPLATES: dict = {}
+
+
 def _rotations(tables, pair, frames):
     from gearpump.kinematics.analysis import with_minimum_backlash
     from gearpump.kinematics.mesh_frame import build_templates
 
-    tpl = build_templates(with_minimum_backlash(pair), flank_points=20)
+    key = repr(sorted(pair.to_dict().items()))
+    if key not in _TEMPLATES:
+        _TEMPLATES.clear()
+        _TEMPLATES[key] = build_templates(with_minimum_backlash(pair), flank_points=20)
+    tpl = _TEMPLATES[key]
     theta = np.asarray(frames) * tables.step
     rot1 = theta
     rot2 = np.array([math.pi + tpl.gear2_angle(float(t)) for t in theta])

@@ -22,8 +22,9 @@ gear-centre offset :math:`\\mathbf e_i` changes the tip gaps,
 Coupled solution (designed here: §3.6 is not in the text): LP with centred gears -> loads ->
 bearing equilibrium at every frame -> tip gaps -> LP again, starting from the previous
 pressures, until no gear-centre position changes by more than ``lp.micromotion_tolerance``
-between two iterations (the reported residual). Positions are under-relaxed by one half
-after the first iteration.
+between two iterations (the reported residual). The iteration is Anderson-accelerated
+(depth 4, mixing 1/2); inside the loop the LP runs to 10 times its periodic tolerance, and
+the final state to the full one.
 """
 
 from __future__ import annotations
@@ -122,6 +123,7 @@ class MicromotionResult:
     iterations: int
     residual: float
     converged: bool
+    centred_start: tuple = (None, None)   # frame-0 pressures and load of the centred run
 
 
 def _positions(sol, pair, pump, speeds, viscosity):
@@ -171,24 +173,32 @@ def run_micromotion(pump: PumpInput, progress: bool = False) -> MicromotionResul
     oil = oil_state(pump.oil, pump.operating.temperature, pump.operating.inlet_pressure)
     omega = pump.operating.speed
     speeds = (omega, omega * pair.teeth[0] / pair.teeth[1])
-    sol = solve_lp(pump, progress=progress)
-    centred = LPResult.from_solution(sol, pump)
     residual = math.inf
     converged = False
     it = 0
-    ecc = np.zeros((sol.tables.n_steps, 2, 2))
     start = None
     if pump.kinematics.angular_step < math.radians(0.75):
         coarse_pump = pump.model_copy(update={"kinematics": pump.kinematics.model_copy(
             update={"angular_step": math.radians(1.0)})})
         coarse = run_micromotion(coarse_pump)
+        # the centred fine run starts from the coarse centred state (no second coarse run)
+        sol = solve_lp(pump, progress=progress, initial=coarse.centred_start[0],
+                       initial_load=coarse.centred_start[1])
         ecc = _to_grid(coarse.eccentricity, sol.tables.n_steps)
         it = coarse.iterations
         start = ecc
+    else:
+        sol = solve_lp(pump, progress=progress)
+        ecc = np.zeros((sol.tables.n_steps, 2, 2))
+    centred = LPResult.from_solution(sol, pump)
+    centred_start = (sol.pressures[0].copy(), sol.load_k)
     history: list = []
+    # the coupled loop runs the LP to 10x its periodic tolerance; the final state to the full one
+    loose = pump.model_copy(update={"lp": pump.lp.model_copy(
+        update={"periodic_tolerance": min(1e-2, 10 * pump.lp.periodic_tolerance)})})
     for _ in range(pump.lp.micromotion_iterations):
         if start is not None or it > 0:
-            sol = solve_lp(pump, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
+            sol = solve_lp(loose, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
                            eccentricity=ecc)
             start = None
         it += 1
@@ -198,6 +208,8 @@ def run_micromotion(pump: PumpInput, progress: bool = False) -> MicromotionResul
             converged = True
             break
         ecc = accelerate(ecc, new, history)
+    sol = solve_lp(pump, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
+                   eccentricity=ecc)
     result = LPResult.from_solution(sol, pump)
     tables = sol.tables
     min_gap = []
@@ -224,4 +236,5 @@ def run_micromotion(pump: PumpInput, progress: bool = False) -> MicromotionResul
     ds.attrs["wall_time_s"] = time.perf_counter() - t0
     return MicromotionResult(result=result, centred=centred, eccentricity=ecc,
                              eccentricity_ratio=ratio, min_tip_clearance=np.array(min_gap),
-                             iterations=it, residual=residual, converged=converged)
+                             iterations=it, residual=residual, converged=converged,
+                             centred_start=centred_start)
