@@ -107,3 +107,16 @@ def test_helical_slices_smooth_the_trapping(helical, solution):
     peak_h = sol_h.pressures[:, :4 * zc].max()
     peak_s = sol_s.pressures[:, :zc].max()
     assert peak_h < peak_s
+
+
+def test_pm2_is_cm_with_two_contacts_and_pm1_with_one(solution):
+    from gearpump.lp.loads import double_contact
+
+    sol, pair = solution
+    cm, pm1, pm2 = (gear_loads(sol, pair, m) for m in ("CM", "PM1", "PM2"))
+    two = double_contact(sol, pair)
+    assert two.any() and (~two).any()        # contact ratio between 1 and 2
+    np.testing.assert_array_equal(pm2["force"][two], cm["force"][two])
+    np.testing.assert_array_equal(pm2["torque"][~two], pm1["torque"][~two])
+    # the share of double contact is eps_alpha - 1
+    assert two.mean() == pytest.approx(pair.transverse_contact_ratio - 1, abs=2 / len(two))

@@ -11,13 +11,14 @@ from gearpump.cli.common import (
 
 
 def register(subparsers):
-    p = subparsers.add_parser("loads", help="pressure force and torque on both gears (CM, PM1)")
+    p = subparsers.add_parser("loads", help="pressure force and torque on both gears (CM, PM1, PM2)")
     add_pump_arguments(p)
-    p.add_argument("--method", choices=("CM", "PM1"), default="CM",
+    p.add_argument("--method", choices=("CM", "PM1", "PM2"), default="CM",
                    help="CM: current method (CV pressures on their own flanks); PM1: the mesh "
-                        "ignored (thesis §3.4.4)")
+                        "ignored; PM2: the mesh only while two contacts trap a volume "
+                        "(thesis §3.4.4)")
     p.add_argument("--plot", metavar="FILE.png", help="force, direction and torque vs angle "
-                                                       "(the other method dashed)")
+                                                       "(the other methods dashed, dotted)")
     p.add_argument("--out", metavar="FILE.nc", help="save the loads as NetCDF")
     p.set_defaults(run=run)
 
@@ -36,9 +37,9 @@ def run(args) -> int:
     if args.out:
         written.append(result.save(args.out))
     if args.plot:
-        other = "PM1" if args.method == "CM" else "CM"
-        other_result = LoadsResult.from_loads(gear_loads(sol, pair, other), sol, pair, pump)
-        written.extend(result.plot(args.plot, others=(other_result,)))
+        others = [LoadsResult.from_loads(gear_loads(sol, pair, m), sol, pair, pump)
+                  for m in ("CM", "PM1", "PM2") if m != args.method]
+        written.extend(result.plot(args.plot, others=tuple(others)))
     d = result.to_dict()
     if args.json:
         return print_json_with_files(d, written)

@@ -12,6 +12,9 @@ linear in the CV pressures with influence coefficients tabulated per frame
 tip-to-tip chord; each tip land outside the other gear's tip circle carries the mean of the
 pressures on its two sides (linear pressure in the tip gap, Eqn 30).
 
+**PM2** (thesis §3.4.4, its ref. [16]): CM while two contacts define a trapped volume, PM1
+while a single contact exists.
+
 **PM1** (thesis §3.4.4, after its ref. [17]): the mesh is ignored. Every space acts on its
 tip-to-tip chord over the whole revolution (Eqn 41), and the torque is that of the
 inlet-outlet pressure difference alone, :math:`T = \\Delta P\\,b\\,(r_a^2 - r_w^2)/2`.
@@ -57,8 +60,10 @@ def gear_loads(sol, pair, method: str = "CM") -> dict:
 
     Returns arrays ``force`` (n, 2 gears, 2) [N] and ``torque`` (n, 2) [N m].
     """
-    if method not in ("CM", "PM1"):
+    if method not in ("CM", "PM1", "PM2"):
         raise ValueError(f"unknown load method {method!r}")
+    if method == "PM2":
+        return _pm2(sol, pair)
     net, tables = sol.network, sol.tables
     n = tables.n_steps
     z1, z2 = tables.teeth
@@ -144,6 +149,29 @@ def gear_loads(sol, pair, method: str = "CM") -> dict:
         tilt[:, :, 1] = -np.einsum("l,ilg->ig", zeta, force_sl[..., 0])
     return {"force": force, "torque": torque, "axial_force": axial, "tilting_torque": tilt,
             "force_slices": force_sl, "torque_slices": torque_sl, "method": method}
+
+
+def double_contact(sol, pair) -> np.ndarray:
+    """(n,) True where two tooth pairs are in contact (a trapped volume exists), spur frames."""
+    from gearpump.kinematics.mesh_frame import contact_points
+
+    tpl, rot1, _ = _rotations(sol.tables, pair, np.arange(sol.tables.n_steps))
+    return np.array([len(contact_points(tpl, float(t))) >= 2 for t in rot1])
+
+
+def _pm2(sol, pair) -> dict:
+    """PM2 (thesis §3.4.4, its ref. [16]): the mesh is accounted for only while two contacts
+    define a trapped volume (CM there); with a single contact, PM1."""
+    cm = gear_loads(sol, pair, "CM")
+    pm1 = gear_loads(sol, pair, "PM1")
+    two = double_contact(sol, pair)
+    out = {}
+    for key in ("force", "torque", "axial_force", "tilting_torque", "force_slices",
+                "torque_slices"):
+        mask = two.reshape((-1,) + (1,) * (cm[key].ndim - 1))
+        out[key] = np.where(mask, cm[key], pm1[key])
+    out["method"] = "PM2"
+    return out
 
 
 def _slice_shift(sol, sl):

@@ -18,7 +18,9 @@ class LoadsResult:
         n = sol.tables.n_steps
         theta = np.arange(n) * sol.tables.step
         dp = sol.outlet_pressure - sol.inlet_pressure
-        scale = dp * pair.facewidth * np.array(pair.tip_radius)
+        ra, rf = np.array(pair.tip_radius), np.array(pair.root_radius)
+        scale = 2 * ra * dp * pair.facewidth                        # thesis Eqn 68
+        t_scale = pair.facewidth * dp * (ra ** 2 - rf ** 2) / 2     # thesis Eqn 69
         f = loads["force"]
         mag = np.hypot(f[..., 0], f[..., 1])
         ds = xr.Dataset(
@@ -30,8 +32,17 @@ class LoadsResult:
                 "force_magnitude": (("theta", "gear"), mag, {"units": "N"}),
                 "force_angle": (("theta", "gear"), np.arctan2(f[..., 1], f[..., 0]),
                                 {"units": "rad", "long_name": "direction from the x axis"}),
-                "normalised_force": (("theta", "gear"), mag / scale[None, :],
-                                     {"units": "1", "long_name": "|F| / (dP b r_a)"}),
+                "normalised_force": (("theta", "gear", "xy"), f / scale[None, :, None],
+                                     {"units": "1", "long_name":
+                                      "F* = F / (2 r_a dP b), thesis Eqn 68"}),
+                "normalised_torque": (("theta", "gear"), loads["torque"] / t_scale[None, :],
+                                      {"units": "1", "long_name":
+                                       "T* = T / (b dP (r_a^2 - r_f^2)/2), thesis Eqn 69"}),
+                "axial_force": (("theta", "gear"), loads["axial_force"], {"units": "N",
+                                "long_name": "axial pressure force (helical), z along the axis"}),
+                "tilting_torque": (("theta", "gear", "xy"), loads["tilting_torque"],
+                                   {"units": "N m", "long_name": "tilting torque about the "
+                                                                  "mid-face centre (helical)"}),
             },
             coords={"theta": ("theta", theta, {"units": "rad"}), "gear": [1, 2],
                     "xy": ["x", "y"]},
@@ -54,6 +65,9 @@ class LoadsResult:
             "force_magnitude_ripple_n": np.ptp(mag, axis=0).tolist(),
             "torque_ripple_nm": np.ptp(t, axis=0).tolist(),
             "mean_normalised_force": ds["normalised_force"].values.mean(axis=0).tolist(),
+            "mean_normalised_torque": ds["normalised_torque"].values.mean(axis=0).tolist(),
+            "mean_axial_force_n": ds["axial_force"].values.mean(axis=0).tolist(),
+            "mean_tilting_torque_nm": ds["tilting_torque"].values.mean(axis=0).tolist(),
             "mean_force_angle_deg": np.degrees(np.arctan2(f.mean(0)[:, 1], f.mean(0)[:, 0])).tolist(),
         }
 
