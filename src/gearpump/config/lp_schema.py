@@ -72,11 +72,12 @@ class LPInput(_Section):
         1.0, description="Hydro-mechanical efficiency eta_HM for the mesh force (thesis Eqns "
                          "36-40) [-]; 1 neglects the drag torques (Eqn 40).")
     micromotion_tolerance: Annotated[float, _quantity("m"), _within(0.0)] = Field(
-        2e-7, description="Coupled solution: largest change of a gear-centre position between "
+        2e-7, description="Coupled solution: RMS change of the gear-centre positions between "
                           "two iterations [m].")
     micromotion_iterations: Annotated[_Count, _within(1, 100, low_inclusive=True,
                                                       high_inclusive=True)] = Field(
-        30, description="Most LP / loads / bearings iterations of the coupled solution [-].")
+        20, description="Most LP / loads / bearings iterations of the coupled solution, per "
+                        "grid level [-].")
     newton_tolerance: Annotated[float, _quantity("Pa"), _within(0.0)] = Field(
         1e-3, description="Newton iterations stop when no pressure changes by more [Pa].")
 

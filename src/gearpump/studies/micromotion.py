@@ -21,10 +21,10 @@ gear-centre offset :math:`\\mathbf e_i` changes the tip gaps,
 
 Coupled solution (designed here: §3.6 is not in the text): LP with centred gears -> loads ->
 bearing equilibrium at every frame -> tip gaps -> LP again, starting from the previous
-pressures, until no gear-centre position changes by more than ``lp.micromotion_tolerance``
-between two iterations (the reported residual). The iteration is Anderson-accelerated
-(depth 4, mixing 1/2); inside the loop the LP runs to 10 times its periodic tolerance, and
-the final state to the full one.
+pressures, until the RMS change of the gear-centre positions between two iterations (over
+frames and gears) is below ``lp.micromotion_tolerance`` (the reported residual). The
+iteration is Anderson-accelerated (depth 4, mixing 1/2); inside the loop the LP runs to 10
+times its periodic tolerance, and the final state to the full one.
 """
 
 from __future__ import annotations
@@ -147,6 +147,13 @@ def _positions(sol, pair, pump, speeds, viscosity):
     return new, ratio
 
 
+def _rms_change(new, old) -> float:
+    """RMS over the frames and gears of the change of the gear-centre position [m]. (Where the
+    bushing load passes close to zero its direction, and so the position, swings with small
+    load changes; the RMS keeps those few frames from stalling the iteration.)"""
+    return float(np.sqrt(np.mean(np.sum((new - old) ** 2, axis=-1))))
+
+
 def _to_grid(values, n_new):
     """Periodic linear interpolation of per-frame values (n, ...) onto n_new frames."""
     n = values.shape[0]
@@ -203,7 +210,7 @@ def run_micromotion(pump: PumpInput, progress: bool = False) -> MicromotionResul
             start = None
         it += 1
         new, ratio = _positions(sol, pair, pump, speeds, oil.viscosity)
-        residual = float(np.max(np.abs(new - ecc)))
+        residual = _rms_change(new, ecc)
         if residual < pump.lp.micromotion_tolerance:
             converged = True
             break
