@@ -41,7 +41,7 @@ def reference(pump, max_iterations=60):
     ecc = np.zeros((sol.tables.n_steps, 2, 2))
     for it in range(1, max_iterations + 1):
         new, _ = mm._positions(sol, pair, pump, speeds, oil.viscosity)
-        residual = float(np.max(np.abs(new - ecc)))
+        residual = mm._rms_change(new, ecc)
         if residual < pump.lp.micromotion_tolerance:
             return sol, it, residual
         ecc = ecc + 0.5 * (new - ecc)
