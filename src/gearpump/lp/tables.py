@@ -180,9 +180,38 @@ def tables_key(pair: GearPair, casing, angular_step: float, flank_points: int) -
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
+def _frames_chunk(job):
+    tpl, arcs, grooves, thetas = job
+    return [analyse_frame(tpl, t, arcs, grooves) for t in thetas]
+
+
+def _all_frames(tpl, arcs, grooves, n, step, progress, workers):
+    """The frame analyses in order, on ``workers`` processes (all cores by default)."""
+    import os
+
+    thetas = [i * step for i in range(n)]
+    workers = workers or (os.cpu_count() or 1)
+    if workers <= 1 or n < 60:
+        return [analyse_frame(tpl, t, arcs, grooves)
+                for t in tqdm(thetas, disable=not progress, desc="LP geometry", unit="frame",
+                              leave=False)]
+    from concurrent.futures import ProcessPoolExecutor
+
+    chunks = [thetas[k::workers * 4] for k in range(workers * 4)]
+    out = [None] * n
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        jobs = [(tpl, arcs, grooves, c) for c in chunks]
+        for k, result in enumerate(tqdm(pool.map(_frames_chunk, jobs), total=len(jobs),
+                                        disable=not progress, desc="LP geometry",
+                                        unit="chunk", leave=False)):
+            for j, cells in enumerate(result):
+                out[k + j * workers * 4] = cells
+    return out
+
+
 def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
                        grooves: tuple | None, angular_step: float, flank_points: int = 120,
-                       progress: bool = False) -> CycleTables:
+                       progress: bool = False, workers: int | None = None) -> CycleTables:
     """Sweep one mesh cycle and tabulate the CV geometry.
 
     ``grooves``: (outlet polygon, inlet polygon) as shapely Polygons in the pump frame, or None.
@@ -212,9 +241,7 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
         g, s = key
         return s % z1 if g == 0 else z1 + s % z2
 
-    for i in tqdm(range(n), disable=not progress, desc="LP geometry", unit="frame", leave=False):
-        theta = i * step
-        cells = analyse_frame(tpl, theta, arcs, grooves)
+    for i, cells in enumerate(_all_frames(tpl, arcs, grooves, n, step, progress, workers)):
         for key, value in cells.area.items():
             area[i, q_of(key)] = value
             in_window[i, q_of(key)] = True
