@@ -187,10 +187,13 @@ def _frames_chunk(job):
 
 def _all_frames(tpl, arcs, grooves, n, step, progress, workers):
     """The frame analyses in order, on ``workers`` processes (all cores by default)."""
+    import multiprocessing
     import os
 
     thetas = [i * step for i in range(n)]
     workers = workers or (os.cpu_count() or 1)
+    if multiprocessing.parent_process() is not None:
+        workers = 1          # already a worker of a sweep: the cores are taken
     if workers <= 1 or n < 60:
         return [analyse_frame(tpl, t, arcs, grooves)
                 for t in tqdm(thetas, disable=not progress, desc="LP geometry", unit="frame",
