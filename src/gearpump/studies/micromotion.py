@@ -23,7 +23,7 @@ Coupled solution (designed here: §3.6 is not in the text): LP with centred gear
 bearing equilibrium at every frame -> tip gaps -> LP again, starting from the previous
 pressures, until the RMS change of the gear-centre positions between two iterations (over
 frames and gears) is below ``lp.micromotion_tolerance`` (the reported residual). The
-iteration is Anderson-accelerated (depth 4, mixing 1/2); inside the loop the LP runs to 10
+iteration is Anderson-accelerated (depth 8, mixing 0.3); inside the loop the LP runs to 10
 times its periodic tolerance, and the final state to the full one.
 """
 
@@ -44,7 +44,7 @@ from gearpump.studies.geometry import gear_pair_from_input
 from gearpump.studies.lp import solve_lp
 
 #: under-relaxation of the gear-centre positions between coupled iterations
-RELAXATION = 0.5
+RELAXATION = 0.3
 
 
 def mesh_forces(pair, torque, speed: float = 1.0, hydromechanical_efficiency: float = 1.0):
@@ -96,7 +96,7 @@ def bushing_positions(load, speed, sense, diameter, length, clearance, viscosity
     return np.stack([e * np.cos(ang), e * np.sin(ang)], axis=1), eps
 
 
-def accelerate(x, gx, history, depth: int = 4, mixing: float = RELAXATION):
+def accelerate(x, gx, history, depth: int = 8, mixing: float = RELAXATION):
     """One Anderson-accelerated step of the fixed point x = G(x) (Walker & Ni 2011): the next
     iterate mixes the last ``depth`` iterates to make their residuals G(x) - x smallest."""
     f = (gx - x).ravel()
