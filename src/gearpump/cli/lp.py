@@ -34,7 +34,8 @@ def run(args) -> int:
     if args.micromotion:
         from gearpump.studies.micromotion import run_micromotion
 
-        result = run_micromotion(pump, progress=show_progress() and not args.json).result
+        result = run_micromotion(pump, progress=show_progress() and not args.json,
+                                 use_cache=not args.no_cache).result
     else:
         result = run_lp(pump, progress=show_progress() and not args.json,
                         use_cache=not args.no_cache)

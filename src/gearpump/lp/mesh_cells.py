@@ -14,9 +14,8 @@ a CV is always connected to its own root.
 
 A throat becomes a cut when one of its two teeth has its tip inside the other gear's tip
 circle. At that instant the division changes, and the volumes of the CVs involved jump by
-amounts that add up to zero: the V_var of thesis Eqn 26. The frame analysis can therefore be
-evaluated with the cuts of the next frame (:func:`analyse_frame` ``cut_theta``), which gives
-the jump to hand over between the CVs (see :mod:`gearpump.lp.tables`).
+amounts that add up to zero: the V_var of thesis Eqn 26. The jumps are found from the area
+curves and handed over between the CVs (:func:`gearpump.lp.tables.volume_jumps`).
 
 Connections found per frame (areas are per unit facewidth, i.e. lengths [m]):
 
@@ -166,12 +165,10 @@ def port_arcs(tpl: MeshTemplates, outlet_angle: float, inlet_angle: float):
     return arcs
 
 
-def analyse_frame(tpl: MeshTemplates, theta1: float, arcs: dict, grooves: tuple | None,
-                  cut_theta: float | None = None, areas_only: bool = False) -> FrameCells:
+def analyse_frame(tpl: MeshTemplates, theta1: float, arcs: dict,
+                  grooves: tuple | None) -> FrameCells:
     """Divide the fluid of frame ``theta1`` into CVs and find their connections.
 
-    ``cut_theta``: take the set of cutting throats from that angle instead (the same
-    physical teeth; used to measure the V_var jump when the set changes between frames).
     ``grooves``: (outlet polygon, inlet polygon) or None.
     """
     pair = tpl.pair
@@ -179,7 +176,7 @@ def analyse_frame(tpl: MeshTemplates, theta1: float, arcs: dict, grooves: tuple 
     reg = frame_regions(tpl, theta1)
     rotations = (reg.rotation1, reg.rotation2)
     fluid = reg.fluid
-    pairs = adjacent_tooth_pairs(tpl, theta1 if cut_theta is None else cut_theta)
+    pairs = adjacent_tooth_pairs(tpl, theta1)
     lines = _throat_lines(tpl, theta1, pairs)
     seal = 2.0 * tpl.seal_radius
     cuts = []
@@ -245,9 +242,6 @@ def analyse_frame(tpl: MeshTemplates, theta1: float, arcs: dict, grooves: tuple 
     merged = {key: shapely.union_all(polys) if len(polys) > 1 else polys[0]
               for key, polys in regions.items()}
     area = {key: float(geom.area) for key, geom in merged.items()}
-    if areas_only:
-        return FrameCells(area=area, throats=[], interfaces=[], port_length={}, groove_area={},
-                          min_throat=math.nan)
     # throats: probe either side of each cut
     rkeys = list(merged)
     rgeoms = np.array([merged[k] for k in rkeys], dtype=object)
@@ -349,11 +343,4 @@ def _shared_length(edge_a, edge_b) -> float:
     return float(shapely.length(common))
 
 
-def normalise_key(tpl: MeshTemplates, key: tuple[int, int]) -> tuple[int, int]:
-    """Local space index modulo the tooth number."""
-    g, s = key
-    return g, s % tpl.pair.teeth[g]
-
-
-__all__ = ["FrameCells", "adjacent_tooth_pairs", "analyse_frame", "port_arcs", "normalise_key",
-           "_wrap"]
+__all__ = ["FrameCells", "adjacent_tooth_pairs", "analyse_frame", "port_arcs"]

@@ -97,6 +97,26 @@ def _add_branch(a, b, dma, dmb, node_block, node_local, n_states, jb, cb, db, ee
 
 
 @njit(cache=True)
+def _book_branch(a, b, up, q, dqa, dqb, p, law, net, want_jac, node_block, node_local,
+                 n_states, jb, cb, db, ee, inv_omega):
+    """Book the mass flow rho(P_up) Q from a to b in ``net``, and its Jacobian; ``dqa``,
+    ``dqb`` are dQ/dP_a, dQ/dP_b of the branch law."""
+    rho_up, drho_up = density(p[up], law)
+    mdot = rho_up * q
+    net[a] -= mdot
+    net[b] += mdot
+    if want_jac:
+        dma = rho_up * dqa
+        dmb = rho_up * dqb
+        if up == a:
+            dma += drho_up * q
+        else:
+            dmb += drho_up * q
+        _add_branch(a, b, dma * inv_omega, dmb * inv_omega, node_block, node_local, n_states,
+                    jb, cb, db, ee)
+
+
+@njit(cache=True)
 def _branch_flows(i, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alpha, p_ref,
                   n_states, net, want_jac, node_block, node_local, jb, cb, db, ee, inv_omega):
     """Net mass inflow of every node at frame ``i`` (into ``net``); Jacobian of -net/omega."""
@@ -114,20 +134,8 @@ def _branch_flows(i, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alp
         s4 = math.sqrt(math.sqrt(s))
         q = k * dp / s4
         dq = k * (0.5 * dp * dp + t2) / (s * s4)
-        up = a if dp >= 0.0 else b
-        rho_up, drho_up = density(p[up], law)
-        mdot = rho_up * q
-        net[a] -= mdot
-        net[b] += mdot
-        if want_jac:
-            dma = rho_up * dq
-            dmb = -rho_up * dq
-            if up == a:
-                dma += drho_up * q
-            else:
-                dmb += drho_up * q
-            _add_branch(a, b, dma * inv_omega, dmb * inv_omega, node_block, node_local,
-                        n_states, jb, cb, db, ee)
+        _book_branch(a, b, a if dp >= 0.0 else b, q, dq, -dq, p, law, net, want_jac,
+                     node_block, node_local, n_states, jb, cb, db, ee, inv_omega)
     for c in range(la.shape[1]):
         a = la[i, c]
         if a < 0:
@@ -138,22 +146,9 @@ def _branch_flows(i, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alp
         f = math.exp(-visc_alpha * (pm - p_ref))
         dp = p[a] - p[b]
         q = g * f * dp + lq[i, c]
-        up = a if q >= 0.0 else b
-        rho_up, drho_up = density(p[up], law)
-        mdot = rho_up * q
-        net[a] -= mdot
-        net[b] += mdot
-        if want_jac:
-            dqa = g * f - 0.5 * visc_alpha * g * f * dp
-            dqb = -g * f - 0.5 * visc_alpha * g * f * dp
-            dma = rho_up * dqa
-            dmb = rho_up * dqb
-            if up == a:
-                dma += drho_up * q
-            else:
-                dmb += drho_up * q
-            _add_branch(a, b, dma * inv_omega, dmb * inv_omega, node_block, node_local,
-                        n_states, jb, cb, db, ee)
+        shear = 0.5 * visc_alpha * g * f * dp     # Barus factor of the mean gap pressure
+        _book_branch(a, b, a if q >= 0.0 else b, q, g * f - shear, -g * f - shear, p, law, net,
+                     want_jac, node_block, node_local, n_states, jb, cb, db, ee, inv_omega)
 
 
 @njit(cache=True)

@@ -165,7 +165,8 @@ def _to_grid(values, n_new):
     return out.reshape((n_new,) + values.shape[1:])
 
 
-def run_micromotion(pump: PumpInput, progress: bool = False) -> MicromotionResult:
+def run_micromotion(pump: PumpInput, progress: bool = False,
+                    use_cache: bool = True) -> MicromotionResult:
     """The coupled solution. With a step finer than 0.75 deg the coupling iterates on a 1 deg
     grid first (cheap), then on the fine grid from the interpolated positions."""
     from gearpump.fluid.properties import oil_state
@@ -187,15 +188,15 @@ def run_micromotion(pump: PumpInput, progress: bool = False) -> MicromotionResul
     if pump.kinematics.angular_step < math.radians(0.75):
         coarse_pump = pump.model_copy(update={"kinematics": pump.kinematics.model_copy(
             update={"angular_step": math.radians(1.0)})})
-        coarse = run_micromotion(coarse_pump)
+        coarse = run_micromotion(coarse_pump, use_cache=use_cache)
         # the centred fine run starts from the coarse centred state (no second coarse run)
         sol = solve_lp(pump, progress=progress, initial=coarse.centred_start[0],
-                       initial_load=coarse.centred_start[1])
+                       initial_load=coarse.centred_start[1], use_cache=use_cache)
         ecc = _to_grid(coarse.eccentricity, sol.tables.n_steps)
         it = coarse.iterations
         start = ecc
     else:
-        sol = solve_lp(pump, progress=progress)
+        sol = solve_lp(pump, progress=progress, use_cache=use_cache)
         ecc = np.zeros((sol.tables.n_steps, 2, 2))
     centred = LPResult.from_solution(sol, pump)
     centred_start = (sol.pressures[0].copy(), sol.load_k)
@@ -206,7 +207,7 @@ def run_micromotion(pump: PumpInput, progress: bool = False) -> MicromotionResul
     for _ in range(pump.lp.micromotion_iterations):
         if start is not None or it > 0:
             sol = solve_lp(loose, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
-                           eccentricity=ecc)
+                           eccentricity=ecc, tables=sol.tables)
             start = None
         it += 1
         new, ratio = _positions(sol, pair, pump, speeds, oil.viscosity)
@@ -216,7 +217,7 @@ def run_micromotion(pump: PumpInput, progress: bool = False) -> MicromotionResul
             break
         ecc = accelerate(ecc, new, history)
     sol = solve_lp(pump, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
-                   eccentricity=ecc)
+                   eccentricity=ecc, tables=sol.tables)
     result = LPResult.from_solution(sol, pump)
     tables = sol.tables
     min_gap = []
