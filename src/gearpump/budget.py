@@ -1,0 +1,49 @@
+"""Wall-time budget of a run (``--max-time``), visible to every layer without threading it
+through the call signatures.
+
+The edge opens a budget with :func:`time_budget`; long loops in the core call
+:func:`check_time` once per unit of work (a cycle, a table frame, an operating point) and
+get a :class:`~gearpump.errors.BudgetError` once the budget is spent. Without an open
+budget :func:`check_time` costs one context-variable read and never raises.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import contextvars
+import time
+
+from gearpump.errors import BudgetError
+
+_deadline: contextvars.ContextVar[tuple[float, float] | None] = contextvars.ContextVar(
+    "gearpump_deadline", default=None)
+
+
+@contextlib.contextmanager
+def time_budget(seconds: float | None):
+    """Open a wall-time budget of ``seconds`` (None: unlimited) for the enclosed work."""
+    if seconds is None:
+        yield
+        return
+    token = _deadline.set((time.monotonic() + float(seconds), float(seconds)))
+    try:
+        yield
+    finally:
+        _deadline.reset(token)
+
+
+def remaining_time() -> float | None:
+    """Seconds left in the open budget, or None when there is none."""
+    state = _deadline.get()
+    if state is None:
+        return None
+    return state[0] - time.monotonic()
+
+
+def check_time(what: str) -> None:
+    """Raise :class:`BudgetError` if the open budget is spent; ``what`` names the work."""
+    state = _deadline.get()
+    if state is not None and time.monotonic() > state[0]:
+        raise BudgetError("--max-time", f"{state[1]:g} s",
+                          f"the run was stopped during {what}; allow more time, or use a "
+                          "coarser kinematics.angular_step")
