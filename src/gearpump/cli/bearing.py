@@ -15,6 +15,13 @@ _OPTIONS = (("diameter", "m", "journal diameter D, e.g. \"20 mm\""),
             ("load", "N", "steady load W, e.g. \"2 kN\""))
 
 
+#: plausible ranges of the SI inputs (low, high, as shown in the message)
+_BOUNDS = {"diameter": (1e-3, 2.0, "[1 mm, 2 m]"),
+           "viscosity": (1e-4, 100.0, "[0.1, 1e5] mPa*s"),
+           "speed": (2 * math.pi / 60, 30000 * 2 * math.pi / 60, "[1, 30000] rpm"),
+           "load": (0.0, 1e8, "(0, 100] MN")}
+
+
 def register(subparsers):
     p = subparsers.add_parser("bearing", help="finite plain journal bearing: eccentricity, "
                                               "attitude, film thickness, stiffness, damping")
@@ -36,9 +43,19 @@ def run(args) -> int:
         if not (math.isfinite(value) and value > 0):
             raise InputError(key, getattr(args, name), "must be > 0")
         values[name] = value
+    for name, (low, high, shown) in _BOUNDS.items():
+        if not low <= values[name] <= high:
+            raise InputError("--" + name.replace("_", "-"), getattr(args, name), f"must lie in {shown}")
     if values["radial_clearance"] >= 0.05 * values["diameter"]:
         raise InputError("--radial-clearance", args.radial_clearance,
                          "must be below 5 % of the diameter (a thin film)")
+    if values["radial_clearance"] < 1e-5 * values["diameter"]:
+        raise InputError("--radial-clearance", args.radial_clearance,
+                         "must be at least 1e-5 x the diameter")
+    ratio = values["length"] / values["diameter"]
+    if not 0.05 <= ratio <= 5.0:
+        raise InputError("--length", args.length, f"L/D = {ratio:.4g} must lie in [0.05, 5] (the "
+                         "range of the Reynolds solver and of its corrected closed forms)")
     bearing = JournalBearing(values["diameter"], values["length"], values["radial_clearance"],
                              values["viscosity"])
     try:

@@ -13,21 +13,36 @@ from gearpump.cli.common import (
 )
 from gearpump.errors import InputError
 
+#: most speeds, outlet pressures and operating points one sweep may ask for [-]
+MAX_SPEEDS = 5000
+MAX_PRESSURES = 200
+MAX_POINTS = 20000
+
+_SPEEDS_FORM = "must be start:stop:count in rpm (e.g. 500:6000:56) or one speed (e.g. 3000)"
+
 
 def parse_speeds(text: str) -> np.ndarray:
-    """``start:stop:count`` in rpm (an optional unit suffix 'rpm' is accepted)."""
+    """``start:stop:count`` in rpm, or one speed; an optional unit suffix 'rpm' is accepted."""
     raw = text.strip().removesuffix("rpm").strip()
+    if not raw:
+        raise InputError("--speeds", text, "is empty; " + _SPEEDS_FORM)
     parts = raw.split(":")
-    if len(parts) != 3:
-        raise InputError("--speeds", text, "must be start:stop:count in rpm, e.g. 500:6000:56")
+    if len(parts) == 1:
+        parts = [parts[0], parts[0], "1"]
+    if len(parts) != 3 or not all(part.strip() for part in parts):
+        raise InputError("--speeds", text, _SPEEDS_FORM)
     try:
         start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
     except ValueError:
-        raise InputError("--speeds", text, "must be start:stop:count in rpm, e.g. 500:6000:56") from None
+        raise InputError("--speeds", text, _SPEEDS_FORM) from None
     if not (np.isfinite(start) and np.isfinite(stop)) or start <= 0 or stop < start or count < 1:
         raise InputError("--speeds", text, "needs finite 0 < start <= stop and count >= 1")
+    if count > MAX_SPEEDS:
+        raise InputError("--speeds", text, f"asks for {count} speeds; at most {MAX_SPEEDS} per sweep")
     if count == 1 and stop != start:
         raise InputError("--speeds", text, "one point needs start = stop (e.g. 3000:3000:1)")
+    if stop > 30000:
+        raise InputError("--speeds", text, "speeds must be at most 30000 rpm")
     return np.linspace(start, stop, count)
 
 
@@ -36,9 +51,14 @@ def parse_pressures(text: str) -> np.ndarray:
     the plain numbers, e.g. ``10,20,30,40bar`` or ``1MPa,2MPa``. Absolute, like the pump file."""
     from gearpump.config.units import parse_quantity
 
-    items = [s.strip() for s in text.split(",") if s.strip()]
-    if not items:
+    items = [s.strip() for s in text.split(",")]
+    if not any(items):
         raise InputError("--pressures", text, 'needs values with a unit, e.g. "10,20,30,40bar"')
+    if not all(items):
+        raise InputError("--pressures", text, 'has an empty item; write e.g. "10,20,30bar"')
+    if len(items) > MAX_PRESSURES:
+        raise InputError("--pressures", text,
+                         f"lists {len(items)} pressures; at most {MAX_PRESSURES} per sweep")
     last = items[-1]
     num_end = 0
     while num_end < len(last) and (last[num_end].isdigit() or last[num_end] in ".eE+-"):
@@ -58,6 +78,8 @@ def parse_pressures(text: str) -> np.ndarray:
         raise InputError("--pressures", text, "outlet pressures must be finite")
     if np.any(arr <= 0):
         raise InputError("--pressures", text, "outlet pressures (absolute) must be > 0")
+    if np.any(arr > 2000e5):
+        raise InputError("--pressures", text, "outlet pressures must be at most 2000 bar")
     return arr
 
 
@@ -79,14 +101,19 @@ def run(args) -> int:
 
     pump = checked_outputs_then_pump(args, args.file)
     op = pump.operating
-    speeds = parse_speeds(args.speeds) if args.speeds else np.array([op.speed * 60 / (2 * np.pi)])
-    pressures = parse_pressures(args.pressures) if args.pressures else np.array([op.outlet_pressure])
+    given_speeds, given_pressures = args.speeds is not None, args.pressures is not None
+    speeds = parse_speeds(args.speeds) if given_speeds else np.array([op.speed * 60 / (2 * np.pi)])
+    pressures = parse_pressures(args.pressures) if given_pressures else np.array([op.outlet_pressure])
+    if speeds.size * pressures.size > MAX_POINTS:
+        raise InputError("--speeds", args.speeds, f"with {pressures.size} pressures makes "
+                         f"{speeds.size * pressures.size} points; at most {MAX_POINTS} per sweep")
     if np.any(pressures <= pump.operating.inlet_pressure):
         shown = args.pressures if args.pressures else f"{op.outlet_pressure / 1e5:.6g} bar (pump file)"
         raise InputError("--pressures", shown, "outlet pressures (absolute) must exceed the inlet "
                          f"pressure {pump.operating.inlet_pressure / 1e5:.5g} bar")
     result = run_sweep(pump, speeds, pressures, trap=args.trap,
-                       progress=show_progress() and not args.json)
+                       progress=show_progress() and not args.json,
+                       speed_key="--speeds" if given_speeds else "operating.speed")
     written = []
     if args.out:
         written.append(result.save(args.out))

@@ -24,10 +24,10 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from gearpump.studies.validation import read_tests, run_validation
+    from gearpump.studies.validation import pumps_for_rows, read_tests, run_validation
 
     pump = checked_outputs_then_pump(args, args.file)
-    read_tests(args.tests)   # refuse a bad table before any computation
+    pumps_for_rows(pump, read_tests(args.tests), args.tests)   # refuse a bad table before any work
     result = run_validation(pump, args.tests, micromotion=args.micromotion,
                             progress=show_progress() and not args.json)
     written = []

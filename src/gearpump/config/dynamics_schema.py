@@ -6,6 +6,7 @@ does not give are documented in docs/dynamics.md (they are assumptions, flagged 
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal
 
 from pydantic import BeforeValidator, Field, model_validator
@@ -21,6 +22,10 @@ from gearpump.config.schema import (
 )
 
 _DEG = 3.141592653589793 / 180.0
+#: largest |entry| of a bearing stiffness or damping pattern (ratios to k_xx) [-]
+MAX_PATTERN_ENTRY = 100.0
+#: fixed RK4 steps per mesh period above which a point is refused (dynamics.model)
+MAX_STEPS_PER_MESH_PERIOD = 400_000
 
 
 def _matrix_shape(value: object):
@@ -31,11 +36,17 @@ def _matrix_shape(value: object):
         for v in row:
             if isinstance(v, (str, bool)) or not isinstance(v, (int, float)):
                 raise RuleViolation("matrix entries are dimensionless plain numbers")
+            if not (math.isfinite(v) and abs(v) <= MAX_PATTERN_ENTRY):
+                raise RuleViolation(f"matrix entries must be finite, within +-{MAX_PATTERN_ENTRY:g} "
+                                    f"(they are ratios to k_xx); got {v!r}")
     return tuple(tuple(float(v) for v in row) for row in value)
 
 
-_Mass = Annotated[float, _quantity("kg"), _within(0.0)]
-_Inertia = Annotated[float, _quantity("kg*m^2"), _within(0.0)]
+_Mass = Annotated[float, _quantity("kg"), _within(1e-4, 1e4, low_inclusive=True, high_inclusive=True,
+                                                  unit="kg", display_unit="kg")]
+_Inertia = Annotated[float, _quantity("kg*m^2"),
+                     _within(1e-10, 1e3, low_inclusive=True, high_inclusive=True, unit="kg*m^2",
+                             display_unit="kg*m^2")]
 _Matrix = Annotated[tuple[tuple[float, float], tuple[float, float]], BeforeValidator(_matrix_shape)]
 
 
@@ -87,13 +98,16 @@ def _with_default_cases(value: object):
 class DynamicsInput(_Section):
     """Chapter 2 dynamic model (section ``[dynamics]``)."""
 
-    mesh_stiffness: Annotated[float, _quantity("N/m"), _within(0.0)] | None = Field(
-        None, description="Mean mesh stiffness k_m [N/m]; default c_gamma_alpha * b with "
-                          "c_gamma_alpha = 20 N/(mm um) (ISO 6336-1 mean value for steel).")
+    mesh_stiffness: Annotated[float, _quantity("N/m"),
+                              _within(1e5, 1e11, low_inclusive=True, high_inclusive=True,
+                                      unit="N/m", display_unit="N/um")] | None = Field(
+        None, description="Mean mesh stiffness k_m [N/m]; in [0.1, 1e5] N/um; default "
+                          "c_gamma_alpha * b with c_gamma_alpha = 20 N/(mm um) (ISO 6336-1 mean "
+                          "value for steel).")
     mesh_damping_ratio: Annotated[_PlainNumber, _within(0.0, 1.0, low_inclusive=True)] = Field(
         0.05, description="Mesh damping ratio zeta_m [-]: c_m = 2 zeta_m sqrt(k_m m_e).")
-    bearing_stiffness_ratio: Annotated[_PlainNumber, _within(0.0)] = Field(
-        0.1, description="k_xx / k_m [-] (thesis §2.4.1 uses 0.1).")
+    bearing_stiffness_ratio: Annotated[_PlainNumber, _within(0.0, 100.0, high_inclusive=True)] = Field(
+        0.1, description="k_xx / k_m [-]; in (0, 100] (thesis §2.4.1 uses 0.1).")
     bearing_stiffness_pattern: tuple[_Matrix, _Matrix] = Field(
         (((1.0, 0.5), (0.1, 0.1)), ((1.0, -0.5), (-0.1, 0.1))),
         description="K_b / k_xx in the frame whose x axis is the static load direction, per gear "
@@ -103,30 +117,47 @@ class DynamicsInput(_Section):
         description="C_b * omega / k_xx in the load frame, per gear (thesis Eqns 23-24).")
     bearing_load_angle: Annotated[object, BeforeValidator(_angle_or_auto)] = Field(
         "auto", description='"auto" (static load direction) or [a1, a2] [rad] from the x axis.')
-    shaft_torsional_stiffness: Annotated[float, _quantity("N*m/rad"), _within(0.0)] | None = Field(
-        None, description="Input-shaft torsional stiffness k_s [N m/rad].")
-    shaft_diameter: Annotated[float, _quantity("m"), _within(0.0)] | None = Field(
-        None, description="Input-shaft diameter [m] (k_s = G pi d^4 / (32 L)).")
-    shaft_length: Annotated[float, _quantity("m"), _within(0.0)] = Field(
-        0.05, description="Input-shaft length L [m] (thesis Table 1: 50 mm).")
-    shear_modulus: Annotated[float, _quantity("Pa"), _within(0.0)] = Field(
-        79.3e9, description="Shear modulus of the shaft G [Pa] (steel).")
+    shaft_torsional_stiffness: Annotated[float, _quantity("N*m/rad"),
+                                         _within(1.0, 1e9, low_inclusive=True, high_inclusive=True,
+                                                 unit="N*m/rad", display_unit="N*m/rad")
+                                         ] | None = Field(
+        None, description="Input-shaft torsional stiffness k_s [N m/rad]; in [1, 1e9].")
+    shaft_diameter: Annotated[float, _quantity("m"),
+                              _within(1e-3, 1.0, low_inclusive=True, high_inclusive=True, unit="m",
+                                      display_unit="mm")] | None = Field(
+        None, description="Input-shaft diameter [m]; in [1, 1000] mm (k_s = G pi d^4 / (32 L)).")
+    shaft_length: Annotated[float, _quantity("m"),
+                            _within(1e-3, 10.0, low_inclusive=True, high_inclusive=True, unit="m",
+                                    display_unit="mm")] = Field(
+        0.05, description="Input-shaft length L [m]; in [1 mm, 10 m] (thesis Table 1: 50 mm).")
+    shear_modulus: Annotated[float, _quantity("Pa"),
+                             _within(1e9, 1e12, low_inclusive=True, high_inclusive=True, unit="Pa",
+                                     display_unit="GPa")] = Field(
+        79.3e9, description="Shear modulus of the shaft G [Pa]; in [1, 1000] GPa (steel 79.3).")
     shaft_damping_ratio: Annotated[_PlainNumber, _within(0.0, 1.0, low_inclusive=True)] = Field(
         0.02, description="Damping ratio of the shaft on gear 1 [-].")
     masses: Annotated[tuple[_Mass, _Mass], _pair(False)] | None = Field(
-        None, description="Gear masses [kg]; default from the geometry and density.")
+        None, description="Gear masses [kg]; each in [1e-4, 1e4]; default from the geometry and "
+                          "density.")
     inertias: Annotated[tuple[_Inertia, _Inertia], _pair(False)] | None = Field(
-        None, description="Polar moments of inertia [kg m^2]; default from the geometry.")
-    density: Annotated[float, _quantity("kg/m^3"), _within(0.0)] = Field(
-        7850.0, description="Gear material density [kg/m^3], for default masses and inertias.")
+        None, description="Polar moments of inertia [kg m^2]; each in [1e-10, 1e3]; default from "
+                          "the geometry.")
+    density: Annotated[float, _quantity("kg/m^3"),
+                       _within(1000.0, 25000.0, low_inclusive=True, high_inclusive=True,
+                               unit="kg/m^3", display_unit="kg/m^3")] = Field(
+        7850.0, description="Gear material density [kg/m^3]; in [1000, 25000] (steel 7850, "
+                            "aluminium 2700, sintered iron 6800-7400), for default masses and "
+                            "inertias.")
     pressurizing_zone_angle: Annotated[float, _quantity("rad"),
                                        _within(0.0, 180 * _DEG)] | None = Field(
         None, description="Pressurizing zone [rad]; default twice the angular pitch (thesis §2.4.2).")
-    drag_a1: Annotated[float, _quantity("N*s/m"), _within(0.0, low_inclusive=True)] = Field(
+    drag_a1: Annotated[float, _quantity("N*s/m"),
+                       _within(0.0, 1e9, low_inclusive=True, high_inclusive=True)] = Field(
         0.0, description="Drag law c = a1 (omega / 1 rad/s)^(-a2) + a3 [N s/m] (Eqn 18).")
-    drag_a2: Annotated[_PlainNumber, _within(0.0, low_inclusive=True)] = Field(
+    drag_a2: Annotated[_PlainNumber, _within(0.0, 5.0, low_inclusive=True, high_inclusive=True)] = Field(
         0.0, description="Exponent a2 of the drag law [-].")
-    drag_a3: Annotated[float, _quantity("N*s/m"), _within(0.0, low_inclusive=True)] = Field(
+    drag_a3: Annotated[float, _quantity("N*s/m"),
+                       _within(0.0, 1e9, low_inclusive=True, high_inclusive=True)] = Field(
         0.0, description="Constant a3 of the drag law [N s/m].")
     trapped_pressure: str = Field(
         "none", description='"none" (P_trap = P_out) or the name of a trap case (W, M, T, ...).')
@@ -134,13 +165,16 @@ class DynamicsInput(_Section):
         default_factory=_default_trap_cases,
         description="Named peak-overpressure laws; tables given here add to (or replace by name) "
                     "the built-in W, M and T.")
-    steps_per_mesh_period: Annotated[_Count, _within(16, low_inclusive=True)] | None = Field(
-        None, description="Fixed integration steps per mesh period; default from the highest mode.")
-    steady_state_tolerance: Annotated[_PlainNumber, _within(0.0, 0.1)] = Field(
+    steps_per_mesh_period: Annotated[_Count, _within(16, MAX_STEPS_PER_MESH_PERIOD, low_inclusive=True,
+                                                     high_inclusive=True)] | None = Field(
+        None, description="Fixed integration steps per mesh period; in [16, 400000]; default from "
+                          "the highest mode.")
+    steady_state_tolerance: Annotated[_PlainNumber, _within(1e-12, 0.1, low_inclusive=True)] = Field(
         1e-6, description="Periodic steady state: max change of the mesh force over a period, "
                           "relative to its range [-].")
-    max_mesh_periods: Annotated[_Count, _within(4, low_inclusive=True)] = Field(
-        6000, description="Cap on the simulated mesh periods per operating point [-].")
+    max_mesh_periods: Annotated[_Count, _within(4, 1_000_000, low_inclusive=True,
+                                                high_inclusive=True)] = Field(
+        6000, description="Cap on the simulated mesh periods per operating point [-]; in [4, 1e6].")
 
     @model_validator(mode="after")
     def _check(self):

@@ -18,7 +18,7 @@ from pydantic import ValidationError
 from gearpump.config.schema import PumpInput, RuleViolation, field_hint
 from gearpump.errors import InputError
 
-__all__ = ["MISSING", "apply_overrides", "load_pump_file", "pump_from_dict"]
+__all__ = ["MISSING", "apply_overrides", "load_pump_file", "pump_from_dict", "replace_si"]
 
 
 class _Missing:
@@ -32,6 +32,41 @@ MISSING = _Missing()
 """Stand-in value of an :class:`InputError` about a missing key (shows as ``<missing>``)."""
 
 _SET_SYNTAX = 'expected dotted.key=value, e.g. gears.facewidth="30 mm"'
+
+#: deepest nesting of tables and arrays a pump file may use (the schema needs 5)
+MAX_NESTING = 16
+
+
+def _nesting_depth(node: object, limit: int) -> int:
+    """Depth of nested tables/arrays, counted up to ``limit + 1`` (no deep recursion)."""
+    depth, level = 0, [node]
+    while level and depth <= limit:
+        children = []
+        for item in level:
+            if isinstance(item, Mapping):
+                children.extend(item.values())
+            elif isinstance(item, (list, tuple)):
+                children.extend(item)
+        if not children:
+            break
+        depth += 1
+        level = children
+    return depth
+
+
+def _parse_toml(text: str, key: str, shown: str) -> dict:
+    """``tomllib.loads`` with its failures (syntax, nesting past the recursion limit) as one
+    :class:`InputError` on ``key``."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(key, shown, f"is not valid TOML: {error}") from None
+    except RecursionError:
+        raise InputError(key, shown, f"nests arrays or tables deeper than {MAX_NESTING} "
+                         "levels") from None
+    if _nesting_depth(data, MAX_NESTING) > MAX_NESTING:
+        raise InputError(key, shown, f"nests arrays or tables deeper than {MAX_NESTING} levels")
+    return data
 
 
 def load_pump_file(path: str | Path, overrides: Iterable[str] = ()) -> PumpInput:
@@ -61,10 +96,7 @@ def load_pump_file(path: str | Path, overrides: Iterable[str] = ()) -> PumpInput
         raise InputError("FILE", str(path), "is not UTF-8 text") from None
     except OSError as error:
         raise InputError("FILE", str(path), f"cannot be read: {error.strerror}") from None
-    try:
-        raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise InputError("FILE", str(path), f"is not valid TOML: {error}") from None
+    raw = _parse_toml(text, "FILE", str(path))
     return pump_from_dict(apply_overrides(raw, overrides), source=str(path))
 
 
@@ -88,6 +120,28 @@ def pump_from_dict(raw: Mapping, source: str = "<dict>") -> PumpInput:
         data["pump"] = {**pump, "name": Path(source).stem}
     try:
         return PumpInput.model_validate(data, context={"from_file": True, "source": source})
+    except ValidationError as error:
+        raise _first_input_error(error, data) from None
+
+
+def replace_si(pump: PumpInput, updates: Mapping[str, object]) -> PumpInput:
+    """A copy of ``pump`` with dotted keys set to SI values, validated by the same rules as
+    a pump file (``pump.model_copy(update=...)`` validates nothing).
+
+    Raises
+    ------
+    InputError
+        On the dotted key of the first broken rule.
+    """
+    data = pump.model_dump(exclude_none=True)
+    for dotted, value in updates.items():
+        parts = dotted.split(".")
+        table = data
+        for part in parts[:-1]:
+            table = table.setdefault(part, {})
+        table[parts[-1]] = value
+    try:
+        return PumpInput.model_validate(data)
     except ValidationError as error:
         raise _first_input_error(error, data) from None
 
@@ -121,16 +175,21 @@ def apply_overrides(raw: Mapping, overrides: Iterable[str]) -> dict:
                 rule = f"'{prefix}' is not a table, so '{dotted.strip()}' cannot be set"
                 raise InputError("--set", override, rule)
             table = node
-        table[parts[-1]] = _override_value(text)
+        table[parts[-1]] = _override_value(text, override)
     return result
 
 
-def _override_value(text: str) -> object:
+def _override_value(text: str, override: str = "") -> object:
     """A TOML literal if ``text`` is one, else the stripped text as a string."""
     try:
         parsed = tomllib.loads(f"value = {text}")
     except tomllib.TOMLDecodeError:
         return text.strip()
+    except RecursionError:
+        raise InputError("--set", override or text,
+                         f"nests arrays deeper than {MAX_NESTING} levels") from None
+    if _nesting_depth(parsed, MAX_NESTING) > MAX_NESTING:
+        raise InputError("--set", override or text, f"nests arrays deeper than {MAX_NESTING} levels")
     if set(parsed) != {"value"}:
         return text.strip()
     return parsed["value"]

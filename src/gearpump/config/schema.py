@@ -178,6 +178,14 @@ _Length = Annotated[float, _quantity("m")]
 _PositiveLength = Annotated[float, _quantity("m"), _within(0.0)]
 _NonNegativeLength = Annotated[float, _quantity("m"), _within(0.0, low_inclusive=True)]
 _PositivePressure = Annotated[float, _quantity("Pa"), _within(0.0)]
+
+#: operating bounds [rad/s], [Pa]: 1 to 30 000 rpm, 2 kbar
+MIN_SPEED = 2 * math.pi / 60
+MAX_SPEED = 30000 * 2 * math.pi / 60
+MAX_PRESSURE = 2000e5
+#: clearances and groove depths relative to the normal module [-]
+CLEARANCE_PER_MODULE = (1e-5, 0.5)
+GROOVE_DEPTH_PER_MODULE = 20.0
 _PlainNumber = Annotated[float, BeforeValidator(_plain_number)]
 _Count = Annotated[int, BeforeValidator(_whole_number)]
 _TeethCount = Annotated[_Count, _within(5, 150, low_inclusive=True, high_inclusive=True)]
@@ -412,17 +420,30 @@ class OilInput(_Section):
 
     model: Literal["constant", "VG32", "VG46", "ATF"] = Field(
         "constant", description='Oil property model: "constant", "VG32", "VG46" or "ATF".')
-    density: Annotated[float, _quantity("kg/m^3"), _within(0.0)] | None = Field(
-        None, description="Density rho [kg/m^3]; > 0 (constant model).")
-    viscosity: Annotated[float, _quantity("Pa*s"), _within(0.0)] | None = Field(
-        None, description="Dynamic viscosity mu [Pa s]; > 0 (constant model).")
-    bulk_modulus: _PositivePressure | None = Field(
-        None, description="Bulk modulus K [Pa]; > 0 (constant model).")
-    pressure_viscosity: Annotated[float, _quantity("1/Pa"), _within(0.0, low_inclusive=True)] | None = Field(
-        None, description="Barus pressure-viscosity coefficient alpha [1/Pa]; >= 0; default 0 "
-                          "for the constant model, the oil's value for a named model.")
-    vapour_pressure: Annotated[float, _quantity("Pa"), _within(0.0, low_inclusive=True)] = Field(
-        2000.0, description="Vapour pressure p_v (absolute) [Pa]; >= 0.")
+    density: Annotated[float, _quantity("kg/m^3"),
+                       _within(500.0, 2500.0, low_inclusive=True, high_inclusive=True,
+                               unit="kg/m^3", display_unit="kg/m^3")] | None = Field(
+        None, description="Density rho [kg/m^3]; in [500, 2500] (constant model; hydraulic "
+                          "fluids are 800-1250).")
+    viscosity: Annotated[float, _quantity("Pa*s"),
+                         _within(1e-4, 100.0, low_inclusive=True, high_inclusive=True,
+                                 unit="Pa*s", display_unit="mPa*s")] | None = Field(
+        None, description="Dynamic viscosity mu [Pa s]; in [0.1, 1e5] mPa s (constant model).")
+    bulk_modulus: Annotated[float, _quantity("Pa"),
+                            _within(1e7, 1e10, low_inclusive=True, high_inclusive=True,
+                                    unit="Pa", display_unit="GPa")] | None = Field(
+        None, description="Bulk modulus K [Pa]; in [0.01, 10] GPa (constant model; mineral oils "
+                          "1.2-2 GPa, heavily aerated oil down to about 0.1 GPa).")
+    pressure_viscosity: Annotated[float, _quantity("1/Pa"),
+                                  _within(0.0, 1e-7, low_inclusive=True, high_inclusive=True,
+                                          unit="1/Pa", display_unit="1/GPa")] | None = Field(
+        None, description="Barus pressure-viscosity coefficient alpha [1/Pa]; in [0, 100] 1/GPa "
+                          "(mineral oils 15-25 1/GPa); default 0 for the constant model, the "
+                          "oil's value for a named model.")
+    vapour_pressure: Annotated[float, _quantity("Pa"),
+                               _within(0.0, 1e5, low_inclusive=True, high_inclusive=True,
+                                       unit="Pa", display_unit="bar")] = Field(
+        2000.0, description="Vapour pressure p_v (absolute) [Pa]; in [0, 1] bar.")
 
     @model_validator(mode="after")
     def _values_for_model(self) -> "OilInput":
@@ -442,14 +463,23 @@ class OilInput(_Section):
 class OperatingInput(_Section):
     """Operating point (section ``[operating]``); pressures are absolute."""
 
-    speed: Annotated[float, _quantity("rad/s"), _within(0.0)] = Field(
-        description="Angular speed of the driving gear omega [rad/s]; > 0.")
-    outlet_pressure: _PositivePressure = Field(
-        description="Outlet (delivery) pressure, absolute [Pa]; > 0 and >= inlet_pressure.")
-    inlet_pressure: _PositivePressure = Field(
-        description="Inlet (suction) pressure, absolute [Pa]; > 0.")
-    temperature: Annotated[float, _quantity("K"), _within(0.0)] = Field(
-        description="Oil temperature T [K]; > 0 K.")
+    speed: Annotated[float, _quantity("rad/s"),
+                     _within(MIN_SPEED, MAX_SPEED, low_inclusive=True, high_inclusive=True,
+                             unit="rad/s", display_unit="rpm")] = Field(
+        description="Angular speed of the driving gear omega [rad/s]; in [1, 30000] rpm.")
+    outlet_pressure: Annotated[float, _quantity("Pa"),
+                               _within(0.0, MAX_PRESSURE, high_inclusive=True, unit="Pa",
+                                       display_unit="bar")] = Field(
+        description="Outlet (delivery) pressure, absolute [Pa]; in (0, 2000] bar and "
+                    ">= inlet_pressure.")
+    inlet_pressure: Annotated[float, _quantity("Pa"),
+                              _within(0.0, MAX_PRESSURE, high_inclusive=True, unit="Pa",
+                                      display_unit="bar")] = Field(
+        description="Inlet (suction) pressure, absolute [Pa]; in (0, 2000] bar.")
+    temperature: Annotated[float, _quantity("K"),
+                           _within(213.15, 523.15, low_inclusive=True, high_inclusive=True,
+                                   unit="K", display_unit="degC")] = Field(
+        description="Oil temperature T [K]; in [-60, 250] degC.")
 
     @model_validator(mode="after")
     def _pressures_ordered(self) -> "OperatingInput":
@@ -514,6 +544,75 @@ class PumpInput(_Section):
         if _from_file(info) and "source" in info.context:
             data = {**data, "source": str(info.context["source"])}
         return data
+
+    @model_validator(mode="after")
+    def _sizes_fit_the_gears(self) -> "PumpInput":
+        """Clearances, groove depths and groove outlines on the scale of the gears (a value
+        metres away from a millimetre gear is a typing error, not a design)."""
+        module = self.gears.normal_module
+        low, high = CLEARANCE_PER_MODULE
+        for g, c in enumerate(self.casing.radial_clearance):
+            _relative_rule(c, module, low, high, "casing", "radial_clearance", g)
+        _relative_rule(self.casing.lateral_clearance, module, low, high, "casing",
+                       "lateral_clearance")
+        grooves = self.casing.relief_grooves
+        depth_cap = GROOVE_DEPTH_PER_MODULE * module
+        if grooves is not None:
+            _relative_rule(grooves.depth, module, 0.0, GROOVE_DEPTH_PER_MODULE, "casing",
+                           "relief_grooves", "depth")
+            _grooves_near_the_mesh(self.gears, grooves)
+        for i, groove in enumerate(self.casing.lateral_grooves):
+            if groove.depth > depth_cap:
+                _relative_rule(groove.depth, module, 0.0, GROOVE_DEPTH_PER_MODULE, "casing",
+                               "lateral_grooves", i, "depth")
+        return self
+
+
+def _relative_rule(value: float, module: float, low: float, high: float, *path) -> None:
+    if not (low * module < value <= high * module):
+        raise RuleViolation(
+            f"must be in ({low:g}, {high:g}] x the normal module, i.e. ({low * module * 1e6:.4g} um, "
+            f"{high * module * 1e3:.4g} mm]; got {value * 1e3:.6g} mm", *path)
+
+
+def _nominal_gear_extent(gears: GearsInput) -> tuple[float, tuple[float, float]]:
+    """Nominal centre distance and tip radii [m] (standard mesh; for plausibility rules)."""
+    m_t = gears.normal_module / math.cos(gears.helix_angle)
+    pitch = tuple(0.5 * m_t * z for z in gears.teeth)
+    if gears.tip_diameter is not None:
+        tips = tuple(0.5 * d for d in gears.tip_diameter)
+    else:
+        tips = tuple(r + (gears.addendum_coefficient + x) * gears.normal_module
+                     for r, x in zip(pitch, gears.profile_shift))
+    centre = gears.center_distance or (sum(pitch) + sum(gears.profile_shift) * gears.normal_module)
+    return centre, tips
+
+
+def _grooves_near_the_mesh(gears: GearsInput, grooves: ReliefGroovesInput) -> None:
+    """Relief grooves must lie where the gears mesh: the pump frame has gear 1 at the origin
+    and gear 2 at (a, 0); a groove outside the tip circles' bounding box cannot face a space."""
+    centre, (tip1, tip2) = _nominal_gear_extent(gears)
+    reach = max(tip1, tip2)
+    if grooves.kind == "rectangular":
+        if grooves.bridge_width >= 2 * reach:
+            raise RuleViolation(f"must be below the tip diameter ({2 * reach * 1e3:.4g} mm): a "
+                                "wider bridge leaves no groove facing the gears",
+                                "casing", "relief_grooves", "bridge_width")
+        if abs(grooves.offset) >= reach:
+            raise RuleViolation(f"must be within the tip radius ({reach * 1e3:.4g} mm) of the "
+                                "line of centres", "casing", "relief_grooves", "offset")
+        return
+    x_range = (-tip1, centre + tip2)
+    for name in ("inlet_polygon", "outlet_polygon"):
+        points = getattr(grooves, name)
+        xs = [p[0] for p in points]
+        ys = [p[1] for p in points]
+        if max(xs) < x_range[0] or min(xs) > x_range[1] or min(ys) > reach or max(ys) < -reach:
+            raise RuleViolation(
+                f"lies outside the gears: the pump frame has gear 1 at (0, 0) and gear 2 at "
+                f"({centre * 1e3:.4g} mm, 0), tip radii {tip1 * 1e3:.4g} / {tip2 * 1e3:.4g} mm; "
+                f"the outline spans x {min(xs) * 1e3:.4g} .. {max(xs) * 1e3:.4g} mm, "
+                f"y {min(ys) * 1e3:.4g} .. {max(ys) * 1e3:.4g} mm", "casing", "relief_grooves", name)
 
 
 def _field_at(location: tuple[str | int, ...]) -> Any:

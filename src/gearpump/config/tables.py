@@ -14,6 +14,9 @@ import numpy as np
 from gearpump.config.units import parse_quantity
 from gearpump.errors import InputError
 
+#: most data rows a table may hold (each row is a simulation) [-]
+MAX_ROWS = 10000
+
 _HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[(.*)\])?\s*$")
 
 
@@ -31,10 +34,16 @@ def read_table(path, columns: dict[str, str], optional: dict[str, str] | None = 
         raise InputError(str(path), "", "is not a UTF-8 text (CSV) file") from None
     except OSError as exc:
         raise InputError(str(path), "", f"cannot read the table: {exc.strerror or exc}") from None
-    rows = [r for r in csv.reader(line for line in text.splitlines()
-                                  if line.strip() and not line.lstrip().startswith("#"))]
+    numbered = [(n, line) for n, line in enumerate(text.splitlines(), start=1)
+                 if line.strip() and not line.lstrip().startswith("#")]
+    rows = list(csv.reader(line for _, line in numbered))
+    line_of = [n for n, _ in numbered]
     if not rows:
         raise InputError(str(path), "", "the table is empty")
+    if len(rows) == 1:
+        raise InputError(str(path), "", "the table has a header but no data rows")
+    if len(rows) - 1 > MAX_ROWS:
+        raise InputError(str(path), f"{len(rows) - 1} rows", f"at most {MAX_ROWS} data rows")
     header = []
     for cell in rows[0]:
         m = _HEADER.match(cell)
@@ -52,7 +61,7 @@ def read_table(path, columns: dict[str, str], optional: dict[str, str] | None = 
         j = names.index(name)
         written = header[j][1]
         values = []
-        for i, row in enumerate(rows[1:], start=2):
+        for row, i in zip(rows[1:], line_of[1:]):
             if j >= len(row) or not row[j].strip():
                 raise InputError(f"{path.name}: line {i}, {name}", "", "value missing")
             raw = row[j].strip()

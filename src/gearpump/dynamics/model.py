@@ -33,7 +33,7 @@ SAMPLES_PER_PERIOD = 128
 #: number of mesh harmonics reported [-]
 N_HARMONICS = 5
 #: RK4 steps per mesh period above which a point is refused (about 30 rpm for Table 1) [-]
-MAX_STEPS_PER_PERIOD = 400_000
+MAX_STEPS_PER_PERIOD = 400_000  # equal to config.dynamics_schema.MAX_STEPS_PER_MESH_PERIOD
 
 
 def parameters_from_input(pump: PumpInput, pair: GearPair) -> DynamicParameters:
@@ -128,13 +128,41 @@ class DynamicModel:
             pair, self.params, self.pressurizing_zone_angle, self.outlet_zone_angle, n_table,
             axial_slices=slices)
 
+    def _too_many_steps(self, speed, speed_key, steps, limiting) -> InputError:
+        """The refusal of a point that needs more than MAX_STEPS_PER_PERIOD RK4 steps, blamed
+        on the input really at fault: a stiff oscillatory mode comes from the mesh stiffness
+        and the masses; an over-damped (real) eigenvalue from the bearing damping
+        pattern x k_xx / omega, which grows as the speed falls."""
+        rpm = speed * 60 / (2 * math.pi)
+        kind, rate = limiting
+        need = f"needs {steps} RK4 steps per mesh period (limit {MAX_STEPS_PER_PERIOD})"
+        if kind == "oscillatory":
+            return InputError(
+                "dynamics.mesh_stiffness", f"{self.params.mesh_stiffness:.6g} N/m",
+                f"the fastest mode ({rate / (2 * math.pi):.4g} Hz, from the mesh stiffness and "
+                f"the gear masses/inertias) {need} at {rpm:.6g} rpm; check dynamics.mesh_stiffness, "
+                "dynamics.masses, dynamics.inertias and dynamics.density")
+        masses = ", ".join(f"{m:.4g}" for m in self.params.masses)
+        return InputError(
+            speed_key, f"{rpm:.6g} rpm",
+            f"too slow for the explicit integrator: the bearing damping (pattern x k_xx / omega) "
+            f"on gear masses of {masses} kg makes an over-damped rate of {rate:.4g} 1/s that "
+            f"{need}; use higher speeds, or check dynamics.masses, "
+            "dynamics.bearing_stiffness_ratio and dynamics.bearing_damping_pattern")
+
     def mesh_frequency(self, speed: float) -> float:
         """[Hz] for a driving speed [rad/s]."""
         return self.pair.teeth[0] * speed / (2 * math.pi)
 
     def setup(self, speed: float, outlet_pressure: float, trap: TrappedPressureLaw,
-              steps_per_period: int | None = None) -> OperatingSetup:
-        """Tables, matrices, linear periodic start and step count for one operating point."""
+              steps_per_period: int | None = None, speed_key: str = "operating.speed",
+              check_steps: bool = True) -> OperatingSetup:
+        """Tables, matrices, linear periodic start and step count for one operating point.
+
+        ``speed_key`` names the input that set ``speed`` (a pump-file key or a CLI flag), for
+        the refusal of a point the explicit integrator cannot afford; ``check_steps=False``
+        skips that check (modal analyses integrate nothing).
+        """
         p = self.params
         dp = outlet_pressure - self.pump.operating.inlet_pressure
         over = trap.peak_overpressure(speed)
@@ -145,16 +173,13 @@ class DynamicModel:
         m, c, k = p.linear_matrices(speed, angles, in_contact=True)
         period = 1.0 / self.mesh_frequency(speed)
         freq, _, _ = modal_analysis(p, speed, angles)
-        stable = stable_steps(m, c, k, period)
+        stable, limiting = stable_steps(m, c, k, period, return_limit=True)
         if steps_per_period is None:
             steps_per_period = self.pump.dynamics.steps_per_mesh_period
         # a user count can refine the step, never go below RK4's stability limit
         steps_per_period = max(steps_per_period or 0, stable)
-        if steps_per_period > MAX_STEPS_PER_PERIOD:
-            raise InputError("--speeds", f"{speed * 60 / (2 * math.pi):.6g} rpm",
-                             f"too slow for the explicit integrator: the bearing damping "
-                             f"k_xx/omega makes {steps_per_period} steps per mesh period "
-                             f"necessary (limit {MAX_STEPS_PER_PERIOD}); use higher speeds")
+        if check_steps and steps_per_period > MAX_STEPS_PER_PERIOD:
+            raise self._too_many_steps(speed, speed_key, steps_per_period, limiting)
         per = SAMPLES_PER_PERIOD
         steps = int(math.ceil(max(steps_per_period, per) / per)) * per
         q_mean, coeff = linear_periodic_response(m, c, k, table, period, p.half_backlash,
@@ -174,15 +199,28 @@ RK4_REAL_LIMIT = 2.5
 RK4_OSCILLATORY_LIMIT = 0.5
 
 
-def stable_steps(m, c, k, period) -> int:
-    """Fixed RK4 steps per period from the eigenvalues of the first-order system."""
+def stable_steps(m, c, k, period, return_limit: bool = False):
+    """Fixed RK4 steps per period from the eigenvalues of the first-order system.
+
+    With ``return_limit`` also ``(kind, |lambda|)`` of the eigenvalue that sets the step:
+    ``"real"`` (over-damped) or ``"oscillatory"``.
+    """
     a = np.block([[np.zeros((6, 6)), np.eye(6)],
                   [-np.linalg.solve(m, k), -np.linalg.solve(m, c)]])
     lam = np.linalg.eigvals(a)
+    if not np.all(np.isfinite(lam)):
+        raise InputError("dynamics", "matrices", "the linearised model has non-finite "
+                         "eigenvalues; check the masses, stiffnesses and damping patterns")
     real = np.abs(lam.imag) < 0.2 * np.abs(lam.real)
-    rate = max(np.max(np.abs(lam[real]), initial=0.0) / RK4_REAL_LIMIT,
-               np.max(np.abs(lam[~real]), initial=0.0) / RK4_OSCILLATORY_LIMIT)
-    return int(math.ceil(period * rate))
+    real_rate = np.max(np.abs(lam[real]), initial=0.0)
+    osc_rate = np.max(np.abs(lam[~real]), initial=0.0)
+    rate = max(real_rate / RK4_REAL_LIMIT, osc_rate / RK4_OSCILLATORY_LIMIT)
+    steps = int(math.ceil(period * rate))
+    if not return_limit:
+        return steps
+    if real_rate / RK4_REAL_LIMIT >= osc_rate / RK4_OSCILLATORY_LIMIT:
+        return steps, ("real", float(real_rate))
+    return steps, ("oscillatory", float(osc_rate))
 
 
 def harmonics(signal: np.ndarray, n: int = N_HARMONICS) -> np.ndarray:

@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 from tqdm import tqdm
 
+from gearpump.budget import check_time
 from gearpump.dynamics.model import SAMPLES_PER_PERIOD, DynamicModel, OperatingSetup, postprocess
-from gearpump.errors import InputError
+from gearpump.errors import ConvergenceError
 from gearpump.numerics.clearance_rk4 import simulate_many
 
 
@@ -27,6 +28,7 @@ def simulate_setups(model: DynamicModel, setups: list[OperatingSetup], progress:
     results = [None] * len(setups)
     bar = tqdm(total=len(setups), disable=not progress, desc="dynamics", unit="point", leave=False)
     for start in range(0, len(setups), chunk):
+        check_time(f"the dynamics sweep (point {start + 1} of {len(setups)})")
         idx = order[start:start + chunk]
         batch = [setups[i] for i in idx]
         q, v, fm, d, periods, conv = simulate_many(
@@ -39,10 +41,11 @@ def simulate_setups(model: DynamicModel, setups: list[OperatingSetup], progress:
         for j, i in enumerate(idx):
             if not (np.all(np.isfinite(q[j])) and np.all(np.isfinite(fm[j]))):
                 s = setups[i]
-                raise InputError("dynamics", f"{s.speed * 60 / (2 * np.pi):.6g} rpm, "
-                                 f"{s.outlet_pressure / 1e5:.6g} bar",
-                                 "the integration diverged (non-finite state); check the "
-                                 "bearing and damping patterns and steps_per_mesh_period")
+                raise ConvergenceError(
+                    "dynamics.steps_per_mesh_period", f"{s.steps} steps per mesh period",
+                    f"the integration diverged (non-finite state) at "
+                    f"{s.speed * 60 / (2 * np.pi):.6g} rpm, {s.outlet_pressure / 1e5:.6g} bar; "
+                    "check the bearing and damping patterns, or refine the step")
             r = postprocess(setups[i], p, q[j], v[j], fm[j], d[j])
             r["periods"] = int(periods[j])
             r["converged"] = bool(conv[j])

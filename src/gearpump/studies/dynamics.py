@@ -8,6 +8,7 @@ import time
 import numpy as np
 import xarray as xr
 
+from gearpump.budget import check_time
 from gearpump.config.schema import PumpInput
 from gearpump.dynamics.linear import modal_analysis
 from gearpump.dynamics.model import N_HARMONICS, DynamicModel, trapped_law
@@ -27,14 +28,15 @@ def run_modal(pump: PumpInput, speeds_rpm=None) -> ModalResult:
     a speed range for the Campbell diagram (bearing damping and load direction vary)."""
     model = build_model(pump)
     speed = pump.operating.speed
-    setup = model.setup(speed, pump.operating.outlet_pressure, trapped_law(pump))
+    setup = model.setup(speed, pump.operating.outlet_pressure, trapped_law(pump), check_steps=False)
     freq, shapes, part, flags = modal_analysis(model.params, speed, setup.load_angles,
                                                return_flags=True)
     if speeds_rpm is None:
         speeds_rpm = np.linspace(500, 6000, 56)
     campbell = []
     for n in speeds_rpm:
-        s = model.setup(n * RPM, pump.operating.outlet_pressure, trapped_law(pump))
+        s = model.setup(n * RPM, pump.operating.outlet_pressure, trapped_law(pump),
+                        check_steps=False)
         campbell.append(s.natural_frequencies)
     return ModalResult(pump_name=pump.pump.name, frequencies=freq, shapes=shapes,
                        participation=part, load_angles=setup.load_angles, speed=speed,
@@ -44,14 +46,21 @@ def run_modal(pump: PumpInput, speeds_rpm=None) -> ModalResult:
 
 
 def run_sweep(pump: PumpInput, speeds_rpm, outlet_pressures, trap: str | None = None,
-              progress: bool = False) -> SweepResult:
-    """Forced response over speeds [rpm] x outlet pressures [Pa, absolute]."""
+              progress: bool = False, speed_key: str = "operating.speed") -> SweepResult:
+    """Forced response over speeds [rpm] x outlet pressures [Pa, absolute].
+
+    ``speed_key`` names where the speeds came from (``"--speeds"`` from the CLI), for the
+    refusal of a point too slow for the explicit integrator.
+    """
     t0 = time.perf_counter()
     model = build_model(pump)
     law = trapped_law(pump, trap)
     speeds_rpm = np.asarray(speeds_rpm, dtype=float)
     pressures = np.asarray(outlet_pressures, dtype=float)
-    setups = [model.setup(n * RPM, p, law) for p in pressures for n in speeds_rpm]
+    setups = []
+    for p in pressures:
+        check_time("the set-up of the sweep's operating points")
+        setups.extend(model.setup(n * RPM, p, law, speed_key=speed_key) for n in speeds_rpm)
     res = simulate_setups(model, setups, progress=progress)
     npr, ns = len(pressures), len(speeds_rpm)
 

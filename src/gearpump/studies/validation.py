@@ -20,8 +20,10 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
+from gearpump.config.loader import replace_si
 from gearpump.config.schema import PumpInput
 from gearpump.config.tables import read_table
+from gearpump.errors import InputError
 from gearpump.kinematics.closed_form import displacement_closed_form
 from gearpump.studies.geometry import gear_pair_from_input
 
@@ -39,13 +41,38 @@ def read_tests(path) -> dict:
 
 
 def pump_for(pump: PumpInput, radial, lateral, speed, delta_p, temperature) -> PumpInput:
-    """The pump file's pump with one sample's clearances and one operating point."""
-    casing = pump.casing.model_copy(update={"radial_clearance": (float(radial[0]), float(radial[1])),
-                                            "lateral_clearance": float(lateral)})
-    op = pump.operating.model_copy(update={
-        "speed": float(speed), "temperature": float(temperature),
-        "outlet_pressure": pump.operating.inlet_pressure + float(delta_p)})
-    return pump.model_copy(update={"casing": casing, "operating": op})
+    """The pump file's pump with one sample's clearances and one operating point, checked by
+    the pump file's own rules (a negative clearance or speed in a table is refused)."""
+    return replace_si(pump, {
+        "casing.radial_clearance": (float(radial[0]), float(radial[1])),
+        "casing.lateral_clearance": float(lateral),
+        "operating.speed": float(speed), "operating.temperature": float(temperature),
+        "operating.outlet_pressure": pump.operating.inlet_pressure + float(delta_p)})
+
+
+#: pump-file keys set from each table column, for naming a broken rule by its column
+_COLUMN_OF_KEY = {"casing.radial_clearance[0]": "radial_clearance_1",
+                  "casing.radial_clearance[1]": "radial_clearance_2",
+                  "casing.lateral_clearance": "lateral_clearance", "operating.speed": "speed",
+                  "operating.temperature": "temperature", "operating.outlet_pressure": "delta_p"}
+
+
+def pumps_for_rows(pump: PumpInput, table: dict, path) -> list[PumpInput]:
+    """One validated pump per table row; a value that breaks a pump-file rule is refused
+    naming the table, the row and the column."""
+    from pathlib import Path
+
+    pumps = []
+    for i in range(len(table["flow"])):
+        try:
+            pumps.append(pump_for(pump, (table["radial_clearance_1"][i], table["radial_clearance_2"][i]),
+                                  table["lateral_clearance"][i], table["speed"][i],
+                                  table["delta_p"][i], table["temperature"][i]))
+        except InputError as error:
+            column = _COLUMN_OF_KEY.get(error.key, error.key)
+            raise InputError(f"{Path(path).name}: data row {i + 1}, {column}", error.value,
+                             f"{error.rule} (the pump file's rule for {error.key}, in SI)") from None
+    return pumps
 
 
 def _eta(job):
@@ -84,9 +111,7 @@ def run_validation(pump: PumpInput, path, micromotion: bool = False, progress: b
     t = read_tests(path)
     disp = displacement_closed_form(gear_pair_from_input(pump.gears))
     measured = t["flow"] / (disp * t["speed"] / (2 * math.pi))
-    pumps = [pump_for(pump, (t["radial_clearance_1"][i], t["radial_clearance_2"][i]),
-                      t["lateral_clearance"][i], t["speed"][i], t["delta_p"][i],
-                      t["temperature"][i]) for i in range(len(measured))]
+    pumps = pumps_for_rows(pump, t, path)
     # sensitivity at the nominal clearances, mean speed of the table, largest pressure
     nominal = pump_for(pump, pump.casing.radial_clearance, pump.casing.lateral_clearance,
                        float(np.median(t["speed"])), float(np.max(t["delta_p"])),
@@ -95,9 +120,8 @@ def run_validation(pump: PumpInput, path, micromotion: bool = False, progress: b
     r0, l0 = nominal.casing.radial_clearance, nominal.casing.lateral_clearance
     variants = []
     for dr1, dr2, dl in ((h, 0, 0), (-h, 0, 0), (0, h, 0), (0, -h, 0), (0, 0, h), (0, 0, -h)):
-        casing = nominal.casing.model_copy(update={"radial_clearance": (r0[0] + dr1, r0[1] + dr2),
-                                                   "lateral_clearance": l0 + dl})
-        variants.append(nominal.model_copy(update={"casing": casing}))
+        variants.append(replace_si(nominal, {"casing.radial_clearance": (r0[0] + dr1, r0[1] + dr2),
+                                             "casing.lateral_clearance": l0 + dl}))
     eta = predict(pumps + variants, micromotion, workers, progress)
     predicted, sens = eta[:len(pumps)], eta[len(pumps):]
     sensitivity = {"radial_clearance_1": (sens[0] - sens[1]) / (2 * h),
