@@ -7,6 +7,7 @@ import pytest
 
 from gearpump.bearings.analytic import corrected_force
 from gearpump.config import load_pump_file
+from gearpump.errors import ConvergenceError
 from gearpump.lp.network import tip_gaps
 from gearpump.studies.geometry import gear_pair_from_input
 from gearpump.studies.micromotion import bushing_positions, mesh_forces, run_micromotion
@@ -15,12 +16,17 @@ EXAMPLE = "examples/ch3_table6.toml"
 
 
 @pytest.fixture(scope="module")
-def coupled(tmp_path_factory):
+def cache(tmp_path_factory):
     mp = pytest.MonkeyPatch()
     mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache")))
-    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"'])
-    yield pump, run_micromotion(pump)
+    yield
     mp.undo()
+
+
+@pytest.fixture(scope="module")
+def coupled(cache):
+    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"'])
+    return pump, run_micromotion(pump)
 
 
 def test_mesh_force_arm_is_the_base_radius():
@@ -82,3 +88,27 @@ def test_mesh_force_with_friction_balances_the_power():
     pumping = -(torque[:, 0] - torque[:, 1])
     extra = np.abs(lossy - ideal) * pair.base_radius[1]
     np.testing.assert_allclose(extra, 0.5 * (1 / 0.9 - 1) * pumping, rtol=1e-9)
+
+
+@pytest.mark.parametrize("rpm", [1500, 2250])
+def test_low_pressure_low_speed_points_converge(cache, rpm):
+    """The two map points where a static balance per frame never settled (10 bar): with the
+    squeeze film the journals ride a smooth orbit and the coupling converges."""
+    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"', f'operating.speed="{rpm} rpm"',
+                                    'operating.outlet_pressure="11.01325 bar"'])
+    mm = run_micromotion(pump)
+    assert mm.converged and mm.residual < pump.lp.micromotion_tolerance
+    assert mm.iterations <= 10
+    assert mm.result.to_dict()["mass_balance_error"] < 1e-6
+    # the film filters the mesh-frequency load: the orbit is a small ripple on the mean
+    e = np.hypot(mm.eccentricity[..., 0], mm.eccentricity[..., 1])
+    assert np.all(np.ptp(e, axis=0) < 0.05 * pump.bearings.radial_clearance)
+
+
+def test_a_coupling_that_cannot_converge_is_refused(cache):
+    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"', "lp.micromotion_iterations=1",
+                                    'lp.micromotion_tolerance="1e-12 m"'])
+    with pytest.raises(ConvergenceError) as info:
+        run_micromotion(pump)
+    assert info.value.key == "lp.micromotion_iterations"
+    assert "did not converge" in info.value.rule

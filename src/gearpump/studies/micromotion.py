@@ -1,30 +1,31 @@
-"""Gear micromotion coupled with the LP model (thesis §3.3 Eqn 34 and the missing §3.6).
+"""Gear micromotion coupled with the LP model (thesis §3.3 Eqns 33-34 and the missing §3.6).
 
-At every angular frame each gear is in quasi-static balance in the plane (4 DOF in all):
+Each gear is held by two bushings and loaded in its plane (4 DOF in all) by
 
-.. math:: \\mathbf F_{p,i} + \\mathbf F_{m,i} + \\mathbf F_{b,i}(\\mathbf e_i) = \\mathbf 0
+- :math:`\\mathbf F_{p,i}`: the pressure force from the LP pressures (CM, :mod:`gearpump.lp.loads`);
+- :math:`\\mathbf F_{m,i}`: the mesh force along the line of action. Its size follows from the
+  moment balance of the driven gear, :math:`T_{p,2} + T_{d,2} + (\\mathbf r_c - \\mathbf O_2)
+  \\times F_m\\hat{\\mathbf u} = 0` (thesis Eqns 35-40); gear 1 gets the reaction;
+- :math:`\\mathbf F_{b,i}`: the film forces of the two bushings, each carrying half, from the
+  fast corrected model with its squeeze terms (:mod:`gearpump.bearings.mobility`).
 
-- :math:`\\mathbf F_{p,i}`: pressure force from the LP pressures (CM, :mod:`gearpump.lp.loads`);
-- :math:`\\mathbf F_{m,i}`: mesh force along the line of action. Its size follows from the
-  moment balance of the driven gear, :math:`T_{p,2} + (\\mathbf r_c - \\mathbf O_2)\\times
-  F_m\\hat{\\mathbf u} = 0` (thesis Eqns 36-40 without mesh friction: the hydro-mechanical
-  loss of the mesh is neglected); gear 1 gets the reaction;
-- :math:`\\mathbf F_{b,i}`: the film forces of the two bushings of the gear, each carrying half,
-  from the fast corrected model (:mod:`gearpump.bearings.analytic`, static: the squeeze terms
-  are dropped, as in a quasi-static balance).
-
-Given the load on a bushing, its eccentricity ratio solves :math:`|\\bar F(\\varepsilon)| =
-W/(\\mu\\omega R^3L/C^2)` and the journal centre lies at the attitude angle from the load, in
-the gear's sense of rotation. The casing bore is taken concentric with the bushings, so the
-gear-centre offset :math:`\\mathbf e_i` changes the tip gaps,
-:math:`h = c_r - \\mathbf e_i\\cdot\\hat{\\mathbf r}` (:func:`gearpump.lp.network.tip_gaps`).
+The gear inertia is neglected (thesis Eqn 33), but not the squeeze film: the loads vary at
+the mesh frequency :math:`z\\omega`, faster than a journal settles (a time of order
+:math:`1/\\omega`), so a static balance per frame is not the motion. At every instant
+:math:`\\mathbf F_{p,i} + \\mathbf F_{m,i} + \\mathbf F_{b,i}(\\mathbf e_i, \\dot{\\mathbf e}_i) =
+\\mathbf 0` gives the journal velocity (Booker's mobility idea), and the gear-centre offsets
+over the mesh cycle are the periodic solution of that first-order equation
+(:func:`journal_orbits`). The casing bore is taken concentric with the bushings, so the offset
+changes the tip gaps, :math:`h = c_r - \\mathbf e_i\\cdot\\hat{\\mathbf r}`
+(:func:`gearpump.lp.network.tip_gaps`).
 
 Coupled solution (designed here: §3.6 is not in the text): LP with centred gears -> loads ->
-bearing equilibrium at every frame -> tip gaps -> LP again, starting from the previous
-pressures, until the RMS change of the gear-centre positions between two iterations (over
-frames and gears) is below ``lp.micromotion_tolerance`` (the reported residual). The
-iteration is Anderson-accelerated (depth 8, mixing 0.3); inside the loop the LP runs to 10
-times its periodic tolerance, and the final state to the full one.
+journal orbits -> tip gaps -> LP again, starting from the previous pressures, until the RMS
+change of the gear-centre positions between two iterations (over frames and gears) is below
+``lp.micromotion_tolerance`` (the reported residual). The iteration is Anderson-accelerated
+(depth 8, mixing 0.3); inside the loop the LP runs to 10 times its periodic tolerance, and
+the final state to the full one. A coupling that does not converge in
+``lp.micromotion_iterations`` is refused (:class:`~gearpump.errors.ConvergenceError`).
 """
 
 from __future__ import annotations
@@ -36,10 +37,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from gearpump.bearings.analytic import corrected_force
+from gearpump.bearings.mobility import journal_velocity
+from gearpump.budget import check_time
 from gearpump.config.schema import PumpInput
-from gearpump.errors import InputError
+from gearpump.errors import ConvergenceError, InputError
 from gearpump.lp.loads import gear_loads
 from gearpump.lp.network import tip_gaps
+from gearpump.numerics.periodic_orbit import periodic_orbit
 from gearpump.studies.geometry import gear_pair_from_input
 from gearpump.studies.lp import solve_lp
 
@@ -126,25 +130,54 @@ class MicromotionResult:
     centred_start: tuple = (None, None)   # frame-0 pressures and load of the centred run
 
 
+def journal_orbits(applied, frame_time, speeds, bearings, viscosity, tol_fraction=1e-4):
+    """Periodic gear-centre offsets [m] (n, 2, 2) over the mesh cycle under the per-bushing
+    loads ``applied`` [N] (n, 2, 2) at the frames, ``frame_time`` [s] apart, gear speeds
+    ``speeds`` [rad/s] (gear 1 counter-clockwise, gear 2 clockwise).
+
+    Every journal moves so that its film, squeeze terms included, balances the load at every
+    instant (:func:`gearpump.bearings.mobility.journal_velocity`; the gear inertia is
+    neglected). The load is linear between frames; the orbit is the periodic solution
+    (Newton shooting from the static equilibrium under the mean load), to ``tol_fraction``
+    of the clearance."""
+    n = applied.shape[0]
+    c = bearings.radial_clearance
+    sense = np.array([1.0, -1.0])
+    speed = np.abs(np.asarray(speeds, dtype=float))
+    ext = np.concatenate([applied, applied[:1]], axis=0)
+
+    def rhs(s, x):                       # x (b, 2 gears, 2) -> dx per frame
+        k = int(s) % n
+        frac = s - int(s)
+        load = (1.0 - frac) * ext[k] + frac * ext[k + 1]
+        b = x.shape[0]
+        vel = journal_velocity(x.reshape(-1, 2), np.broadcast_to(load, x.shape).reshape(-1, 2),
+                               np.tile(speed, b), np.tile(sense, b), bearings.diameter,
+                               bearings.length, c, viscosity)
+        return frame_time * vel.reshape(x.shape)
+
+    start = np.stack([bushing_positions(applied.mean(axis=0)[g][None], speed[g], sense[g],
+                                        bearings.diameter, bearings.length, c, viscosity)[0][0]
+                      for g in (0, 1)])
+    orbit = periodic_orbit(rhs, start, n, perturbation=1e-3 * c, tol=tol_fraction * c)
+    ratio = np.hypot(orbit.states[..., 0], orbit.states[..., 1]) / c
+    if not orbit.converged or np.any(ratio >= 0.979):
+        raise InputError("bearings.radial_clearance", f"{c * 1e6:.4g} um",
+                         "the bushings cannot carry the load: the journal would touch "
+                         "(eccentricity ratio above 0.98 over the mesh cycle); enlarge them or "
+                         "lower the pressure")
+    return orbit.states, ratio
+
+
 def _positions(sol, pair, pump, speeds, viscosity):
     """Gear-centre offsets (n, 2, 2) and bushing eccentricity ratios (n, 2) for the loads of
-    an LP solution."""
-    brg = pump.bearings
+    an LP solution: the periodic journal orbits under the pressure and mesh forces."""
     loads = gear_loads(sol, pair, "CM")
     f_mesh, _ = mesh_forces(pair, loads["torque"],
                             hydromechanical_efficiency=pump.lp.hydromechanical_efficiency)
-    n = sol.tables.n_steps
-    new = np.zeros((n, 2, 2))
-    ratio = np.zeros((n, 2))
-    for g, sense in ((0, 1.0), (1, -1.0)):
-        applied = 0.5 * (loads["force"][:, g] + f_mesh[:, g])   # per bushing
-        new[:, g], ratio[:, g] = bushing_positions(applied, speeds[g], sense, brg.diameter,
-                                                   brg.length, brg.radial_clearance, viscosity)
-    if np.any(ratio >= 0.979):
-        raise InputError("bearings.radial_clearance", f"{brg.radial_clearance * 1e6:.4g} um",
-                         "the bushings cannot carry the load: the journal would touch "
-                         "(eccentricity ratio above 0.98); enlarge them or lower the pressure")
-    return new, ratio
+    applied = 0.5 * (loads["force"] + f_mesh)            # per bushing, two per gear
+    frame_time = sol.tables.step / abs(speeds[0])
+    return journal_orbits(applied, frame_time, speeds, pump.bearings, viscosity)
 
 
 def _rms_change(new, old) -> float:
@@ -216,6 +249,15 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
             converged = True
             break
         ecc = accelerate(ecc, new, history)
+        check_time("the micromotion coupling")
+    if not converged:
+        lp = pump.lp
+        raise ConvergenceError(
+            "lp.micromotion_iterations", lp.micromotion_iterations,
+            f"the coupled LP / bearings solution did not converge (RMS change of the gear "
+            f"centres {residual * 1e6:.3g} um after {it} iterations, tolerance "
+            f"{lp.micromotion_tolerance * 1e6:.3g} um); raise lp.micromotion_iterations or "
+            f"lp.micromotion_tolerance, or refine kinematics.angular_step")
     sol = solve_lp(pump, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
                    eccentricity=ecc, tables=sol.tables)
     result = LPResult.from_solution(sol, pump)
