@@ -310,10 +310,15 @@ def _load_influence(tpl: MeshTemplates, reg, merged: dict) -> dict:
     :math:`T_z = p\\,b\\,(|\\mathbf e-\\mathbf O|^2-|\\mathbf s-\\mathbf O|^2)/2` about the gear
     centre :math:`\\mathbf O` (the end-point identity of loads/boundary.py): only the end
     points of each wetted piece matter.
+
+    Two more columns hold the first moments :math:`\\int (\\mathbf r - \\mathbf O)\\,
+    d(|\\mathbf r - \\mathbf O|^2/2)` along the same pieces (:func:`torque_moments`): the
+    moments about x and y of the axial force of a helical gear, whose local density is
+    proportional to the torque's (lp/loads.py).
     """
     from shapely.geometry.polygon import orient
 
-    out = {key: np.zeros((2, 3)) for key in merged}
+    out = {key: np.zeros((2, 5)) for key in merged}
     centres = ((0.0, 0.0), (tpl.pair.center_distance, 0.0))
     for g, body in ((0, reg.body1), (1, reg.body2)):
         ring = orient(body, 1.0).exterior
@@ -331,10 +336,24 @@ def _load_influence(tpl: MeshTemplates, reg, merged: dict) -> dict:
                 da, db = ring.project(Point(*a)), ring.project(Point(*b))
                 if (db - da) % total > 0.5 * total:   # traversed clockwise: swap
                     a, b = b, a
+                    c = c[::-1]
                 out[key][g] += (-(b[1] - a[1]), b[0] - a[0],
                                 0.5 * ((b[0] - ox) ** 2 + (b[1] - oy) ** 2
-                                       - (a[0] - ox) ** 2 - (a[1] - oy) ** 2))
+                                       - (a[0] - ox) ** 2 - (a[1] - oy) ** 2),
+                                *torque_moments(c - np.array([ox, oy])))
     return out
+
+
+def torque_moments(points) -> np.ndarray:
+    """:math:`\\int \\mathbf r\\,d(|\\mathbf r|^2/2)` [m^4] along the polyline ``points``
+    (k, 2), exact on each straight segment :math:`\\mathbf s \\to \\mathbf s + \\mathbf d`:
+    :math:`\\mathbf s(\\mathbf s\\cdot\\mathbf d) + \\mathbf s|\\mathbf d|^2/2 +
+    \\mathbf d(\\mathbf s\\cdot\\mathbf d)/2 + \\mathbf d|\\mathbf d|^2/3`."""
+    pts = np.asarray(points, dtype=float)
+    s, d = pts[:-1], np.diff(pts, axis=0)
+    sd = np.sum(s * d, axis=1)[:, None]
+    dd = np.sum(d * d, axis=1)[:, None]
+    return np.sum(s * sd + 0.5 * s * dd + 0.5 * d * sd + d * dd / 3.0, axis=0)
 
 
 def _shared_length(edge_a, edge_b) -> float:

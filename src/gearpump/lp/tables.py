@@ -38,7 +38,7 @@ from gearpump.kinematics.analysis import with_minimum_backlash
 from gearpump.kinematics.mesh_frame import build_templates
 from gearpump.lp.mesh_cells import analyse_frame, port_arcs
 
-TABLES_VERSION = 2
+TABLES_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,8 @@ class CycleTables:
     link_width: np.ndarray      # (n, M)
     link_kind: np.ndarray       # (n, M) int
     jump: np.ndarray            # (n, Z)
-    load: np.ndarray            # (n, Z, 2, 3) force/torque influence on each gear (mesh window)
+    load: np.ndarray            # (n, Z, 2, 5) force, torque and torque-moment influence on each
+                                #   gear (mesh window)
     in_window: np.ndarray       # (n, Z) bool: the CV was divided geometrically in this frame
     min_throat: np.ndarray      # (n,)
     full_area: tuple[float, float]
@@ -235,7 +236,7 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
     g_out = np.zeros((n, big_z))
     g_in = np.zeros((n, big_z))
     min_throat = np.full(n, np.nan)
-    load = np.zeros((n, big_z, 2, 3))
+    load = np.zeros((n, big_z, 2, 5))
     in_window = np.zeros((n, big_z), dtype=bool)
     links = []
     in_range = (set(s % z1 for s in tpl.teeth1[:-1]), set(s % z2 for s in tpl.teeth2[:-1]))
