@@ -8,9 +8,10 @@ import pytest
 from gearpump.bearings.analytic import corrected_force
 from gearpump.config import load_pump_file
 from gearpump.errors import ConvergenceError
+from gearpump.lp.loads import mesh_forces
 from gearpump.lp.network import tip_gaps
 from gearpump.studies.geometry import gear_pair_from_input
-from gearpump.studies.micromotion import bushing_positions, mesh_forces, run_micromotion
+from gearpump.studies.micromotion import bushing_positions, run_micromotion
 
 EXAMPLE = "examples/ch3_table6.toml"
 

@@ -32,12 +32,13 @@ def run(args) -> int:
     pump = checked_outputs_then_pump(args, args.file)
     sol = solve_lp(pump, progress=show_progress() and not args.json)
     pair = gear_pair_from_input(pump.gears)
-    result = LoadsResult.from_loads(gear_loads(sol, pair, args.method), sol, pair, pump)
+    eta = pump.lp.hydromechanical_efficiency
+    result = LoadsResult.from_loads(gear_loads(sol, pair, args.method, eta), sol, pair, pump)
     written = []
     if args.out:
         written.append(result.save(args.out))
     if args.plot:
-        others = [LoadsResult.from_loads(gear_loads(sol, pair, m), sol, pair, pump)
+        others = [LoadsResult.from_loads(gear_loads(sol, pair, m, eta), sol, pair, pump)
                   for m in ("CM", "PM1", "PM2") if m != args.method]
         written.extend(result.plot(args.plot, others=tuple(others)))
     d = result.to_dict()

@@ -41,8 +41,17 @@ class LoadsResult:
                 "axial_force": (("theta", "gear"), loads["axial_force"], {"units": "N",
                                 "long_name": "axial pressure force (helical), z along the axis"}),
                 "tilting_torque": (("theta", "gear", "xy"), loads["tilting_torque"],
-                                   {"units": "N m", "long_name": "tilting torque about the "
-                                                                  "mid-face centre (helical)"}),
+                                   {"units": "N m", "long_name": "pressure tilting torque about "
+                                                                  "the mid-face centre (helical)"}),
+                "mesh_force": (("theta", "gear", "xy"), loads["mesh_force"], {"units": "N",
+                               "long_name": "transverse mesh force on each gear, pump frame"}),
+                "mesh_axial_force": (("theta", "gear"), loads["mesh_axial_force"],
+                                     {"units": "N", "long_name": "axial mesh force (helical)"}),
+                "net_axial_force": (("theta", "gear"), loads["net_axial_force"],
+                                    {"units": "N", "long_name": "axial force, pressure + mesh"}),
+                "net_tilting_torque": (("theta", "gear", "xy"), loads["net_tilting_torque"],
+                                       {"units": "N m", "long_name": "tilting torque, pressure + "
+                                                                      "mesh, mid-face centre"}),
             },
             coords={"theta": ("theta", theta, {"units": "rad"}), "gear": [1, 2],
                     "xy": ["x", "y"]},
@@ -68,6 +77,10 @@ class LoadsResult:
             "mean_normalised_torque": ds["normalised_torque"].values.mean(axis=0).tolist(),
             "mean_axial_force_n": ds["axial_force"].values.mean(axis=0).tolist(),
             "mean_tilting_torque_nm": ds["tilting_torque"].values.mean(axis=0).tolist(),
+            "mean_mesh_force_n": ds["mesh_force"].values.mean(axis=0).tolist(),
+            "mean_mesh_axial_force_n": ds["mesh_axial_force"].values.mean(axis=0).tolist(),
+            "mean_net_axial_force_n": ds["net_axial_force"].values.mean(axis=0).tolist(),
+            "mean_net_tilting_torque_nm": ds["net_tilting_torque"].values.mean(axis=0).tolist(),
             "mean_force_angle_deg": np.degrees(np.arctan2(f.mean(0)[:, 1], f.mean(0)[:, 0])).tolist(),
         }
 
