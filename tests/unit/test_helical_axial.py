@@ -140,3 +140,68 @@ def test_loads_json_reports_the_net_thrust(cache, capsys):
                                atol=1e-9 * abs(d["mean_net_axial_force_n"][0]))
     assert abs(d["mean_net_axial_force_n"][1]) < 1e-9 * abs(d["mean_net_axial_force_n"][0])
     assert len(d["mean_net_tilting_torque_nm"]) == 2
+
+
+def _turn(points, angle):
+    c, s = math.cos(angle), math.sin(angle)
+    return points @ np.array([[c, s], [-s, c]])
+
+
+def _helicoid_loads(path, twist, facewidth, nz):
+    """Force and moment [per unit pressure] of a pressure on the helicoid swept by the
+    transverse ``path`` (counter-clockwise round the gear, gear on its left) turned by
+    ``twist`` z [rad] at height z, by direct 3D quadrature of -p n dA and r x (-p n dA)."""
+    z = (np.arange(nz) + 0.5) / nz * facewidth - 0.5 * facewidth
+    mid = 0.5 * (path[:-1] + path[1:])
+    t = np.diff(path, axis=0)
+    force = np.zeros(3)
+    moment = np.zeros(3)
+    for zk in z:
+        m, tu = _turn(mid, twist * zk), _turn(t, twist * zk)
+        t_u = np.column_stack([tu, np.zeros(len(tu))])
+        t_z = np.column_stack([-twist * m[:, 1], twist * m[:, 0], np.ones(len(m))])
+        d_f = -np.cross(t_u, t_z) * facewidth / nz          # -p n_out dA, p = 1
+        force += d_f.sum(axis=0)
+        moment += np.cross(np.column_stack([m, np.full(len(m), zk)]), d_f).sum(axis=0)
+    return force, moment
+
+
+@pytest.mark.parametrize("gear", [0, 1])
+@pytest.mark.parametrize("piece", ["space", "flank"])
+def test_axial_force_and_tilting_match_a_3d_quadrature_of_the_helicoid(helical, gear, piece):
+    """A unit pressure on one space (tip to tip) or on one flank (root to tip), on the
+    helicoid of each gear's own hand (the LP slices' stagger: +zeta tan(beta)/r on gear 1,
+    the opposite on gear 2): the slice model of helical_loads (slice forces, screw identity,
+    moments of the axial-force density) against a direct 3D surface quadrature."""
+    from gearpump.lp.loads import helical_loads
+
+    _, pair = helical
+    tpl = build_templates(with_minimum_backlash(pair), flank_points=20)
+    tooth = tpl.tooth[gear]
+    polar = np.arctan2(tooth[:, 1], tooth[:, 0])
+    pitch = 2 * math.pi / pair.teeth[gear]
+    upper = tooth[polar >= 0.0]
+    path = upper if piece == "flank" else np.vstack([upper, _turn(tooth[polar <= 0.0], pitch)])
+    hand = 1.0 if gear == 0 else -1.0
+    twist = hand * math.tan(pair.helix_angle) / pair.pitch_radius[gear]
+    b, ns = pair.facewidth, 200
+    force_3d, moment_3d = _helicoid_loads(path, twist, b, ns)
+    # the same load in the slice model
+    zeta = (np.arange(ns) + 0.5) / ns * b - 0.5 * b
+    force_sl = np.zeros((1, ns, 2, 2))
+    moment = np.zeros((1, 2, 2))
+    for l, zk in enumerate(zeta):
+        p = _turn(path, twist * zk)
+        d = p[-1] - p[0]
+        force_sl[0, l, gear] = (b / ns) * np.array([-d[1], d[0]])
+        moment[0, gear] += (b / ns) * torque_moments(p)
+    torque = np.zeros((1, 2))
+    torque[0, gear] = b * 0.5 * (path[-1] @ path[-1] - path[0] @ path[0])
+    out = helical_loads(pair, force_sl, torque, moment, np.zeros((1, 2, 2)))
+    scale = np.abs(force_3d[:2]).max()
+    np.testing.assert_allclose(force_sl[0, :, gear].sum(axis=0), force_3d[:2], atol=1e-6 * scale)
+    np.testing.assert_allclose(out["axial_force"][0, gear], force_3d[2], atol=1e-4 * scale)
+    np.testing.assert_allclose(out["tilting_torque"][0, gear], moment_3d[:2],
+                               atol=1e-3 * np.abs(moment_3d[:2]).max())
+    if piece == "flank":
+        assert abs(force_3d[2]) > 1e-3 * scale               # a real thrust, not 0 = 0

@@ -179,7 +179,8 @@ def helical_loads(pair, force_slices, torque, torque_moment, mesh_force) -> dict
       :math:`dF_z = \\mp(\\tan\\beta/r)\\,dT_z` (gear 1 -, gear 2 +, opposite hands), so
       :math:`F_z = \\mp T_z\\tan\\beta/r`, with :math:`r, \\beta` at the reference pitch circle.
     - **Pressure, tilting.** The slice forces at their axial positions :math:`\\zeta_l`,
-      :math:`T_x = \\sum\\zeta_l F_{y,l}`, :math:`T_y = -\\sum\\zeta_l F_{x,l}`, plus the moments
+      :math:`T_x = -\\sum\\zeta_l F_{y,l}`, :math:`T_y = \\sum\\zeta_l F_{x,l}` (the x and y
+      components of :math:`\\mathbf r\\times\\mathbf F`, z along the axis), plus the moments
       of the axial-force density, :math:`\\int y\\,dF_z` and :math:`-\\int x\\,dF_z`, that is
       :math:`\\mp(\\tan\\beta/r)\\int\\mathbf r\\,dT_z` (``torque_moment`` (n, 2, 2) [N m^2]).
     - **Mesh.** The same identity on the mesh torque :math:`T_m = (\\mathbf P - \\mathbf O)\\times
@@ -198,8 +199,8 @@ def helical_loads(pair, force_slices, torque, torque_moment, mesh_force) -> dict
     mesh_tilt = np.zeros((n, 2, 2))
     if beta != 0.0:
         zeta = (np.arange(ns) + 0.5) / ns * pair.facewidth - 0.5 * pair.facewidth
-        tilt[:, :, 0] = np.einsum("l,ilg->ig", zeta, force_slices[..., 1])
-        tilt[:, :, 1] = -np.einsum("l,ilg->ig", zeta, force_slices[..., 0])
+        tilt[:, :, 0] = -np.einsum("l,ilg->ig", zeta, force_slices[..., 1])   # (r x F)_x
+        tilt[:, :, 1] = np.einsum("l,ilg->ig", zeta, force_slices[..., 0])    # (r x F)_y
         p = np.asarray(pair.path_of_contact["P"], dtype=float)
         centres = (np.zeros(2), np.array([pair.center_distance, 0.0]))
         for g, sense in ((0, -1.0), (1, 1.0)):
