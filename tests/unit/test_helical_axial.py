@@ -50,6 +50,14 @@ def test_mesh_thrust_is_the_base_helix_share_and_opposite_on_the_gears(helical):
     np.testing.assert_allclose(np.abs(thrust), f_m * math.tan(pair.base_helix_angle), rtol=1e-9)
     np.testing.assert_allclose(thrust[:, 0], -thrust[:, 1], rtol=1e-9)   # action, reaction
     assert np.all(f_m > 0)
+    # the thrust acts at the pitch point, on the line of centres at r_w from each centre:
+    # its moment is r x F with r = (P - O, 0), F = (0, 0, F_a)
+    for g, centre in ((0, 0.0), (1, pair.center_distance)):
+        arm = np.array([pair.operating_pitch_radius[0] - centre, 0.0, 0.0])
+        assert abs(arm[0]) == pytest.approx(pair.operating_pitch_radius[g], rel=1e-9)
+        expected = np.cross(arm, np.stack([0 * thrust[:, g], 0 * thrust[:, g], thrust[:, g]], -1))
+        np.testing.assert_allclose(loads["mesh_tilting_torque"][:, g], expected[:, :2],
+                                   atol=1e-9 * np.abs(expected).max())
 
 
 @pytest.mark.parametrize("eta", [1.0, 0.9])

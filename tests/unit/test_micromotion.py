@@ -113,3 +113,37 @@ def test_a_coupling_that_cannot_converge_is_refused(cache):
         run_micromotion(pump)
     assert info.value.key == "lp.micromotion_iterations"
     assert "did not converge" in info.value.rule
+
+
+def test_film_of_the_two_bushings_carries_the_gear_load(cache):
+    """At the orbit positions and velocities (central differences) returned for an LP
+    solution, the FD Reynolds film of the two bushings of each gear balances the pressure +
+    mesh load on the gear over the cycle: within 6 % of the mean load (the squeeze terms are
+    linearised; one bushing per gear would be 50 % off)."""
+    from gearpump.bearings.journal import JournalBearing, film_force_xy
+    from gearpump.fluid.properties import oil_state
+    from gearpump.lp.loads import gear_loads
+    from gearpump.studies.lp import solve_lp
+    from gearpump.studies.micromotion import _positions
+
+    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"'])
+    pair = gear_pair_from_input(pump.gears)
+    sol = solve_lp(pump)
+    mu = oil_state(pump.oil, pump.operating.temperature, pump.operating.inlet_pressure).viscosity
+    omega = pump.operating.speed
+    speeds = (omega, omega * pair.teeth[0] / pair.teeth[1])
+    pos, _ = _positions(sol, pair, pump, speeds, mu)
+    loads = gear_loads(sol, pair, "CM")
+    total = loads["force"] + loads["mesh_force"]
+    dt = sol.tables.step / omega
+    vel = (np.roll(pos, -1, axis=0) - np.roll(pos, 1, axis=0)) / (2 * dt)
+    brg = pump.bearings
+    bearing = JournalBearing(brg.diameter, brg.length, brg.radial_clearance, mu)
+    film = np.zeros_like(total)
+    for k in range(len(pos)):
+        for g, mirror in ((0, np.array([1.0, 1.0])), (1, np.array([1.0, -1.0]))):
+            film[k, g] = mirror * film_force_xy(bearing, speeds[g], pos[k, g] * mirror,
+                                                vel[k, g] * mirror)
+    mean_load = np.hypot(*total.mean(axis=0).T)
+    imbalance = np.hypot(*(2 * film + total).mean(axis=0).T)
+    assert np.all(imbalance < 0.06 * mean_load)
