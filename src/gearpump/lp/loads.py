@@ -19,8 +19,13 @@ while a single contact exists.
 tip-to-tip chord over the whole revolution (Eqn 41), and the torque is that of the
 inlet-outlet pressure difference alone, :math:`T = \\Delta P\\,b\\,(r_a^2 - r_w^2)/2`.
 
+**Helical pairs and the mesh** (:func:`helical_loads`): the axial pressure force from the
+screw identity of the helicoids, the mesh thrust, the net axial force and the tilting torques
+with the moments of the axial-force density; the mesh force itself by :func:`mesh_forces`.
+
 Forces [N] on each gear in the pump frame (x along the line of centres, y towards the
-inlet), torques [N m] about each gear centre, positive counter-clockwise.
+inlet, z = x × y along the axes), torques [N m] about each gear centre, positive
+counter-clockwise.
 """
 
 from __future__ import annotations
