@@ -7,20 +7,27 @@ import pytest
 
 from gearpump.bearings.analytic import corrected_force
 from gearpump.config import load_pump_file
+from gearpump.errors import ConvergenceError
+from gearpump.lp.loads import mesh_forces
 from gearpump.lp.network import tip_gaps
 from gearpump.studies.geometry import gear_pair_from_input
-from gearpump.studies.micromotion import bushing_positions, mesh_forces, run_micromotion
+from gearpump.studies.micromotion import bushing_positions, run_micromotion
 
 EXAMPLE = "examples/ch3_table6.toml"
 
 
 @pytest.fixture(scope="module")
-def coupled(tmp_path_factory):
+def cache(tmp_path_factory):
     mp = pytest.MonkeyPatch()
     mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache")))
-    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"'])
-    yield pump, run_micromotion(pump)
+    yield
     mp.undo()
+
+
+@pytest.fixture(scope="module")
+def coupled(cache):
+    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"'])
+    return pump, run_micromotion(pump)
 
 
 def test_mesh_force_arm_is_the_base_radius():
@@ -82,3 +89,61 @@ def test_mesh_force_with_friction_balances_the_power():
     pumping = -(torque[:, 0] - torque[:, 1])
     extra = np.abs(lossy - ideal) * pair.base_radius[1]
     np.testing.assert_allclose(extra, 0.5 * (1 / 0.9 - 1) * pumping, rtol=1e-9)
+
+
+@pytest.mark.parametrize("rpm", [1500, 2250])
+def test_low_pressure_low_speed_points_converge(cache, rpm):
+    """The two map points where a static balance per frame never settled (10 bar): with the
+    squeeze film the journals ride a smooth orbit and the coupling converges."""
+    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"', f'operating.speed="{rpm} rpm"',
+                                    'operating.outlet_pressure="11.01325 bar"'])
+    mm = run_micromotion(pump)
+    assert mm.converged and mm.residual < pump.lp.micromotion_tolerance
+    assert mm.iterations <= 10
+    assert mm.result.to_dict()["mass_balance_error"] < 1e-6
+    # the film filters the mesh-frequency load: the orbit is a small ripple on the mean
+    e = np.hypot(mm.eccentricity[..., 0], mm.eccentricity[..., 1])
+    assert np.all(np.ptp(e, axis=0) < 0.05 * pump.bearings.radial_clearance)
+
+
+def test_a_coupling_that_cannot_converge_is_refused(cache):
+    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"', "lp.micromotion_iterations=1",
+                                    'lp.micromotion_tolerance="1e-12 m"'])
+    with pytest.raises(ConvergenceError) as info:
+        run_micromotion(pump)
+    assert info.value.key == "lp.micromotion_iterations"
+    assert "did not converge" in info.value.rule
+
+
+def test_film_of_the_two_bushings_carries_the_gear_load(cache):
+    """At the orbit positions and velocities (central differences) returned for an LP
+    solution, the FD Reynolds film of the two bushings of each gear balances the pressure +
+    mesh load on the gear over the cycle: within 6 % of the mean load (the squeeze terms are
+    linearised; one bushing per gear would be 50 % off)."""
+    from gearpump.bearings.journal import JournalBearing, film_force_xy
+    from gearpump.fluid.properties import oil_state
+    from gearpump.lp.loads import gear_loads
+    from gearpump.studies.lp import solve_lp
+    from gearpump.studies.micromotion import _positions
+
+    pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"'])
+    pair = gear_pair_from_input(pump.gears)
+    sol = solve_lp(pump)
+    mu = oil_state(pump.oil, pump.operating.temperature, pump.operating.inlet_pressure).viscosity
+    omega = pump.operating.speed
+    speeds = (omega, omega * pair.teeth[0] / pair.teeth[1])
+    pos, _ = _positions(sol, pair, pump, speeds, mu)
+    loads = gear_loads(sol, pair, "CM")
+    total = loads["force"] + loads["mesh_force"]
+    dt = sol.tables.step / omega
+    vel = (np.roll(pos, -1, axis=0) - np.roll(pos, 1, axis=0)) / (2 * dt)
+    brg = pump.bearings
+    bearing = JournalBearing(brg.diameter, brg.length, brg.radial_clearance, mu)
+    film = np.zeros_like(total)
+    for k in range(len(pos)):
+        for g, mirror in ((0, np.array([1.0, 1.0])), (1, np.array([1.0, -1.0]))):
+            film[k, g] = mirror * film_force_xy(bearing, speeds[g], pos[k, g] * mirror,
+                                                vel[k, g] * mirror)
+    mean_load = np.hypot(*total.mean(axis=0).T)
+    imbalance = np.hypot(*(2 * film + total).mean(axis=0).T)
+    assert np.all(imbalance < 0.06 * mean_load)
