@@ -109,13 +109,15 @@ def test_shifted_pinion_thickness_and_centre_distance():
     assert g.center_distance * 1e3 == pytest.approx(48.575, abs=5e-4)
 
 
-def test_undercut_limit_matches_published_minimum_shift():
+def test_undercut_limit_matches_published_minimum_shift():  # undercut flagged, not refused
     # x_min = 0.298 for z = 12 (straight rack flank ending at 1.0 m: h_f* = 1.25, rho* = 0.38)
     kw = dict(teeth=(12, 36), normal_module=2e-3, normal_pressure_angle=d2r(20), facewidth=0.01,
               root_fillet_coefficient=0.25 / (1 - math.sin(d2r(20))))
-    build_gear_pair(profile_shift=(0.299, 0.0), **kw)
-    with pytest.raises(InputError, match=r"undercut.*x >= 0\.298"):
-        build_gear_pair(profile_shift=(0.297, 0.0), **kw)
+    assert not build_gear_pair(profile_shift=(0.299, 0.0), **kw).undercut[0]
+    g = build_gear_pair(profile_shift=(0.297, 0.0), **kw)
+    assert g.undercut == (True, False)
+    assert g.undercut_free_profile_shift[0] == pytest.approx(0.29813, abs=5e-6)
+    assert "x >= 0.2981" in g.undercut_warnings()[0]
 
 
 # ------------------------------------------------------------------ thesis Table 1 (SEED-NOTES)
@@ -214,7 +216,9 @@ BASE = dict(teeth=(14, 14), normal_module=2.8e-3, normal_pressure_angle=d2r(25),
 @pytest.mark.parametrize("change, key, text", [
     (dict(center_distance=0.05), "gears.center_distance", "contact ratio|interfere"),
     (dict(teeth=(9, 9), normal_pressure_angle=d2r(20), root_fillet_coefficient=0.38),
-     "gears.profile_shift[0]", "undercut"),
+     "gears.profile_shift[0]", "undercut: the tip of gear 2 reaches below the base circle"),
+    (dict(teeth=(8, 8), normal_module=1e-3, backlash=3e-5), "gears.profile_shift[0]",
+     "undercut: gear 1 .* contact ratio drops from 1.20.* < 1"),
     (dict(profile_shift=(1.2, 0.0)), "gears.addendum_coefficient", "pointed"),
     (dict(tip_diameter=(46e-3, 46e-3), dedendum_coefficient=1.0), "gears.tip_diameter",
      "cuts the root"),

@@ -34,6 +34,12 @@ def run(args) -> int:
           f"  |  {g.tip_radius[1] * mm:.6f} / {g.root_radius[1] * mm:.6f} mm")
     print(f"  contact ratio (transverse) {g.transverse_contact_ratio:.6f}"
           f"   overlap {g.overlap_ratio:.6f}")
+    print(f"  form / involute start      {g.form_radius[0] * mm:.6f} mm ({_roll(g, 0)})"
+          f"  |  {g.form_radius[1] * mm:.6f} mm ({_roll(g, 1)})")
+    if any(g.undercut):
+        print(f"  undercut                   {_yes(g.undercut[0])} / {_yes(g.undercut[1])}:"
+              f" contact ratio {g.nominal_transverse_contact_ratio:.6f} nominal, loss "
+              f"{g.contact_ratio_undercut_loss:.6f}")
     print(f"  normal backlash            {g.normal_backlash * 1e6:.3f} um")
     print(f"  tip-to-root clearance      {g.tip_to_root_clearance[0] * mm:.4f} / "
           f"{g.tip_to_root_clearance[1] * mm:.4f} mm")
@@ -41,3 +47,11 @@ def run(args) -> int:
     for w in report.warnings:
         print(f"  warning: {w}")
     return 0
+
+
+def _roll(pair, gear: int) -> str:
+    return f"roll angle {math.degrees(pair.involute_start_roll_angle[gear]):.4f} deg"
+
+
+def _yes(flag: bool) -> str:
+    return "yes" if flag else "no"

@@ -21,6 +21,7 @@ import numpy as np
 from gearpump.errors import InputError
 from gearpump.geometry.generation import rack_fillet_centre
 from gearpump.geometry.involute import half_thickness_angle, inverse_involute, involute
+from gearpump.geometry.undercut import flank_end_depth, involute_start
 
 #: relative tolerance used for "equal" geometric comparisons [-]
 _REL_TOL = 1e-9
@@ -68,6 +69,11 @@ class GearPair:
     overlap_ratio: float
     path_of_contact: dict = field(repr=False)
     start_of_active_profile_radius: tuple[float, float]
+    undercut: tuple[bool, bool]
+    fillet_end_angle: tuple[float, float]
+    involute_start_roll_angle: tuple[float, float]
+    nominal_transverse_contact_ratio: float
+    undercut_free_profile_shift: tuple[float, float]
 
     # --- convenience -------------------------------------------------------------------
     @property
@@ -79,6 +85,28 @@ class GearPair:
     def total_contact_ratio(self) -> float:
         """:math:`\\varepsilon_\\gamma = \\varepsilon_\\alpha + \\varepsilon_\\beta` [-]."""
         return self.transverse_contact_ratio + self.overlap_ratio
+
+    @property
+    def contact_ratio_undercut_loss(self) -> float:
+        """:math:`\varepsilon_{\alpha,nom} - \varepsilon_\alpha` [-]: the contact ratio lost
+        because undercut flanks carry no contact below their form radius (0 without)."""
+        return self.nominal_transverse_contact_ratio - self.transverse_contact_ratio
+
+    def undercut_warnings(self) -> list[str]:
+        """One sentence per undercut gear: where its involute starts and what the pair loses."""
+        out = []
+        for i in range(2):
+            if not self.undercut[i]:
+                continue
+            out.append(
+                f"gear {i + 1} (z = {self.teeth[i]}) is undercut: its involute starts at "
+                f"d = {2e3 * self.form_radius[i]:.5f} mm (roll angle "
+                f"{math.degrees(self.involute_start_roll_angle[i]):.3f} deg, base circle "
+                f"d_b = {2e3 * self.base_radius[i]:.5f} mm); the contact ratio drops from "
+                f"{self.nominal_transverse_contact_ratio:.4f} to "
+                f"{self.transverse_contact_ratio:.4f} (loss {self.contact_ratio_undercut_loss:.4f}); "
+                f"x >= {self.undercut_free_profile_shift[i]:.4f} avoids undercut")
+        return out
 
     @property
     def mesh_angular_pitch(self) -> float:
@@ -125,6 +153,12 @@ class GearPair:
             "tip_radius_m": list(self.tip_radius),
             "root_radius_m": list(self.root_radius),
             "form_radius_m": list(self.form_radius),
+            "involute_start_radius_m": list(self.form_radius),
+            "involute_start_roll_angle_rad": list(self.involute_start_roll_angle),
+            "undercut": list(self.undercut),
+            "transverse_contact_ratio_nominal": self.nominal_transverse_contact_ratio,
+            "contact_ratio_undercut_loss": self.contact_ratio_undercut_loss,
+            "undercut_free_profile_shift": list(self.undercut_free_profile_shift),
             "operating_pitch_radius_m": list(self.operating_pitch_radius),
             "start_of_active_profile_radius_m": list(self.start_of_active_profile_radius),
             "center_distance_m": self.center_distance,
@@ -230,6 +264,12 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
 
     # tight mesh (zero backlash) with the nominal shifts, ISO 21771 eq. (5.4)
     inv_aw0 = inv_at + 2.0 * math.tan(an) * (x1 + x2) / (z1 + z2)
+    if inv_aw0 <= 0.0:
+        x_sum_min = -inv_at * (z1 + z2) / (2.0 * math.tan(an))
+        raise InputError("gears.profile_shift", [x1, x2],
+                         f"x1 + x2 = {x1 + x2:.4g} is too negative: the gears could only mesh "
+                         f"tight at an operating pressure angle <= 0; x1 + x2 must be > "
+                         f"{x_sum_min:.4f} for z = {z1} / {z2} at this pressure angle")
     aw0 = inverse_involute(inv_aw0)
     a0 = (rb1 + rb2) / math.cos(aw0)
 
@@ -296,26 +336,36 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
             raise InputError("gears.dedendum_coefficient", hf,
                              f"root circle of gear {i + 1} has a non-positive radius")
 
-    # --- undercut (rack straight flank ends below the interference point) ----------------
-    xi_c, eta_c = rack_fillet_centre(mn, an, hf, rho)
-    eta_tangent = eta_c - rho * mn * math.sin(an)  # lowest point of the straight rack flank
-    form = []
-    for i, (r, rb, xg) in enumerate(((r1, rb1, xg1), (r2, rb2, xg2))):
-        depth_below_rolling = -(xg * mn + eta_tangent)  # r - y_T
-        limit = r * math.sin(at) ** 2
-        if depth_below_rolling > limit * (1 + 1e-9):
-            x_min = (-eta_tangent - limit) / mn + delta
-            raise InputError(
-                f"gears.profile_shift[{i}]", (x1, x2)[i],
-                f"undercut: gear {i + 1} with z = {(z1, z2)[i]} needs x >= {x_min:.4f} "
-                f"(for this rack and helix angle)")
-        along = r * math.sin(at) - depth_below_rolling / math.sin(at)
-        form.append(_contact_radius(rb, along))
+    def _undercut_free_shift(i):  # x_min: the rack flank ends on the interference line
+        r = (r1, r2)[i]
+        depth0 = flank_end_depth(0.0, mn, an, hf, rho)
+        return (depth0 - r * math.sin(at) ** 2) / mn + delta
+
+    # --- form radius; undercut (rack straight flank ends below the interference point) ------
+    xi_c, _ = rack_fillet_centre(mn, an, hf, rho)
     if xi_c < 0:
         from gearpump.geometry.generation import max_root_fillet_coefficient
         raise InputError("gears.root_fillet_coefficient", rho,
                          f"the cutter tip roundings overlap; must be <= "
                          f"{max_root_fillet_coefficient(an, hf):.4f}")
+    starts = tuple(
+        involute_start(teeth=z, reference_radius=r, base_radius=rb, reference_thickness=s,
+                       transverse_pressure_angle=at, generating_shift=xg, normal_module=mn,
+                       normal_pressure_angle=an, helix_angle=beta, dedendum_coefficient=hf,
+                       root_fillet_coefficient=rho)
+        for z, r, rb, s, xg in ((z1, r1, rb1, s_ref[0], xg1), (z2, r2, rb2, s_ref[1], xg2)))
+    form = [st.radius for st in starts]
+    for i, st in enumerate(starts):
+        if st.fillet_thickness <= 0:
+            raise InputError(f"gears.profile_shift[{i}]", (x1, x2)[i],
+                             f"undercut too deep: the root fillets of gear {i + 1} "
+                             f"(z = {(z1, z2)[i]}) cut the tooth off; needs x >= "
+                             f"{_undercut_free_shift(i):.4f} for no undercut")
+        if st.radius >= (ra1, ra2)[i]:
+            raise InputError(f"gears.profile_shift[{i}]", (x1, x2)[i],
+                             f"undercut too deep: no involute is left on gear {i + 1} "
+                             f"(z = {(z1, z2)[i]}); needs x >= {_undercut_free_shift(i):.4f} "
+                             f"for no undercut")
 
     # --- thicknesses -----------------------------------------------------------------------
     def psi(i, radius):
@@ -352,22 +402,43 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     s_a = g_total - math.sqrt(ra2 ** 2 - rb2 ** 2)
     s_d = math.sqrt(ra1 ** 2 - rb1 ** 2)
     s_p = rb1 * math.tan(aw)
-    if s_a < 0:
-        raise InputError(tip_key, f"{2 * ra2 * 1e3:.6g} mm (gear 2)",
-                         "interference: the tip of gear 2 reaches below the base circle of gear 1")
-    if s_d > g_total:
-        raise InputError(tip_key, f"{2 * ra1 * 1e3:.6g} mm (gear 1)",
-                         "interference: the tip of gear 1 reaches below the base circle of gear 2")
-    sap1 = _contact_radius(rb1, s_a)
-    sap2 = _contact_radius(rb2, g_total - s_d)
-    for i, (sap, rform) in enumerate(((sap1, form[0]), (sap2, form[1]))):
-        if sap < rform * (1 - 1e-9):
+    for i, beyond in enumerate((s_a < 0, s_d > g_total)):
+        if not beyond:
+            continue
+        where = f"the tip of gear {2 - i} reaches below the base circle of gear {i + 1}"
+        if starts[i].undercut:  # the mating tip enters the undercut recess: not modelled
+            raise InputError(f"gears.profile_shift[{i}]", (x1, x2)[i],
+                             f"undercut: {where}, into the undercut root of z = {(z1, z2)[i]} "
+                             f"(tip-to-fillet clearance is not modelled); needs x >= "
+                             f"{_undercut_free_shift(i):.4f} for no undercut, or a smaller tip "
+                             f"on gear {2 - i}")
+        raise InputError(tip_key, f"{2 * (ra2, ra1)[i] * 1e3:.6g} mm (gear {2 - i})",
+                         f"interference: {where}")
+    # an undercut flank carries no contact below its form radius: the path of contact is
+    # shortened to the part where both flanks are involutes
+    s_form1 = math.sqrt(form[0] ** 2 - rb1 ** 2)
+    s_form2 = g_total - math.sqrt(form[1] ** 2 - rb2 ** 2)
+    eps_nominal = (s_d - s_a) / pbt
+    for i, sap in enumerate((_contact_radius(rb1, s_a), _contact_radius(rb2, g_total - s_d))):
+        if not starts[i].undercut and sap < form[i] * (1 - 1e-9):
             raise InputError(
                 tip_key, f"{2 * (ra2, ra1)[i] * 1e3:.6g} mm (gear {2 - i})",
                 f"interference: contact on gear {i + 1} would start at d = {2 * sap * 1e3:.5f} mm, "
-                f"below its involute form diameter {2 * rform * 1e3:.5f} mm (root fillet)")
+                f"below its involute form diameter {2 * form[i] * 1e3:.5f} mm (root fillet)")
+    if starts[0].undercut:
+        s_a = max(s_a, s_form1)
+    if starts[1].undercut:
+        s_d = min(s_d, s_form2)
+    sap1 = _contact_radius(rb1, s_a)
+    sap2 = _contact_radius(rb2, g_total - s_d)
     length = s_d - s_a
     eps_a = length / pbt
+    if eps_a < 1.0 and eps_nominal >= 1.0:
+        i = 0 if s_a == s_form1 and starts[0].undercut else 1
+        raise InputError(f"gears.profile_shift[{i}]", (x1, x2)[i],
+                         f"undercut: gear {i + 1} (z = {(z1, z2)[i]}) loses so much involute "
+                         f"that the contact ratio drops from {eps_nominal:.4f} to {eps_a:.4f} "
+                         f"< 1; needs x >= {_undercut_free_shift(i):.4f} for no undercut")
     if eps_a < 1.0:
         raise InputError("gears.center_distance" if center_distance is not None else "gears",
                          f"{a * 1e3:.6g} mm (transverse contact ratio {eps_a:.4f})"
@@ -395,4 +466,9 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
         normal_backlash=j_bn, transverse_backlash_along_loa=j_bt, circumferential_backlash=j_wt,
         tip_to_root_clearance=(c1, c2), transverse_contact_ratio=eps_a, overlap_ratio=eps_b,
         path_of_contact=poc, start_of_active_profile_radius=(sap1, sap2),
+        undercut=(starts[0].undercut, starts[1].undercut),
+        fillet_end_angle=(starts[0].fillet_end, starts[1].fillet_end),
+        involute_start_roll_angle=(starts[0].roll_angle, starts[1].roll_angle),
+        nominal_transverse_contact_ratio=eps_nominal,
+        undercut_free_profile_shift=(_undercut_free_shift(0), _undercut_free_shift(1)),
     )

@@ -62,14 +62,51 @@ def max_root_fillet_coefficient(normal_pressure_angle, dedendum_coefficient):
     return float((np.pi / 4.0 - dedendum_coefficient * t) / (1.0 / np.cos(normal_pressure_angle) - t))
 
 
+def rack_fillet_points(normal_module, normal_pressure_angle, helix_angle, dedendum_coefficient,
+                       root_fillet_coefficient, normal_angle):
+    r"""Points of the cutter tip rounding in the transverse section, with their normals.
+
+    A point of the rounding whose outward normal makes the angle :math:`\varphi` with the
+    pitch line (normal section, :math:`\varphi \in [-\pi/2, -\alpha_n]` from the tip line to
+    the straight flank) lies at
+
+    .. math:: \xi = \frac{\xi_c + \rho\cos\varphi}{\cos\beta}, \qquad
+              \eta = \eta_c + \rho\sin\varphi, \qquad
+              \mathbf n = (\cos\varphi,\; \sin\varphi/\cos\beta)
+
+    A sharp tip (:math:`\rho = 0`) is its corner point over the same range of normals.
+
+    Parameters
+    ----------
+    normal_angle : float or ndarray
+        :math:`\varphi` [rad].
+
+    Returns
+    -------
+    xi, eta, n_xi, n_eta : ndarray
+        Positions [m] relative to the datum line and unnormalised normals.
+    """
+    c = np.cos(helix_angle)
+    rho = root_fillet_coefficient * normal_module
+    xi_c, eta_c = rack_fillet_centre(normal_module, normal_pressure_angle, dedendum_coefficient,
+                                     root_fillet_coefficient)
+    xi_c = max(xi_c, 0.0)
+    phi = np.atleast_1d(np.asarray(normal_angle, dtype=float))
+    return ((xi_c + rho * np.cos(phi)) / c, eta_c + rho * np.sin(phi),
+            np.cos(phi), np.sin(phi) / c)
+
+
 def rack_half_outline(normal_module, normal_pressure_angle, helix_angle, dedendum_coefficient,
                       root_fillet_coefficient, n_fillet=40, n_tip=6, flank_height=None,
-                      n_flank=0):
+                      n_flank=0, fillet_end=None):
     r"""Right half of the cutter tooth in the transverse section, with outward normals.
 
     Points go from the tip centre along the tip land, round the tip (ellipse in the transverse
-    section), and optionally up the straight flank for ``flank_height`` [m] above the tangent
-    point (used only to verify the generated involute against the analytic one).
+    section) up to the normal angle ``fillet_end`` [rad] (default :math:`-\alpha_n`, the
+    tangent point with the straight flank; an undercut gear stops earlier, where its fillet
+    cuts the involute, :mod:`gearpump.geometry.undercut`), and optionally up the straight
+    flank for ``flank_height`` [m] above the tangent point (used only to verify the generated
+    involute against the analytic one).
 
     Returns
     -------
@@ -95,18 +132,11 @@ def rack_half_outline(normal_module, normal_pressure_angle, helix_angle, dedendu
         parts_eta.append(np.full_like(s, eta_c - rho))
         parts_nx.append(np.zeros_like(s))
         parts_ny.append(-np.ones_like(s))
-    if rho > 0:
-        phi = np.linspace(-np.pi / 2.0, -alpha, n_fillet)
-        parts_xi.append((xi_c + rho * np.cos(phi)) / c)
-        parts_eta.append(eta_c + rho * np.sin(phi))
-        parts_nx.append(np.cos(phi))
-        parts_ny.append(np.sin(phi) / c)
-    else:  # sharp corner: generate with the corner point over the range of normals
-        phi = np.linspace(-np.pi / 2.0, -alpha, n_fillet)
-        parts_xi.append(np.full_like(phi, xi_c / c))
-        parts_eta.append(np.full_like(phi, eta_c))
-        parts_nx.append(np.cos(phi))
-        parts_ny.append(np.sin(phi) / c)
+    phi = np.linspace(-np.pi / 2.0, -alpha if fillet_end is None else fillet_end, n_fillet)
+    for part, values in zip((parts_xi, parts_eta, parts_nx, parts_ny),
+                            rack_fillet_points(m, alpha, helix_angle, dedendum_coefficient,
+                                               root_fillet_coefficient, phi)):
+        part.append(values)
     if n_flank > 0 and flank_height:
         xt = xi_c + rho * np.cos(alpha)
         et = eta_c - rho * np.sin(alpha)
@@ -148,3 +178,12 @@ def generate_from_rack(reference_radius, generating_shift, normal_module, xi, et
     gx = ca * px - sa * y
     gy = sa * px + ca * y
     return np.column_stack([gx, gy])
+
+
+def to_tooth_frame(points, teeth):
+    """Turn points [m] from the generation frame (cut space centred on +y) to the gear frame
+    of :mod:`gearpump.geometry.outline` (tooth 0 centred on +x, that space at
+    :math:`+\\pi/z`)."""
+    rot = np.pi / teeth - np.pi / 2.0
+    c, s = np.cos(rot), np.sin(rot)
+    return np.asarray(points) @ np.array([[c, s], [-s, c]])

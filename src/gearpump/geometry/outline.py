@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from gearpump.geometry.gear_pair import GearPair
-from gearpump.geometry.generation import generate_from_rack, rack_half_outline
+from gearpump.geometry.generation import generate_from_rack, rack_half_outline, to_tooth_frame
 
 
 def involute_flank(pair: GearPair, gear: int, radius):
@@ -43,7 +43,8 @@ def involute_flank(pair: GearPair, gear: int, radius):
 
 def trochoid_fillet(pair: GearPair, gear: int, n_fillet: int = 40, n_root: int = 6):
     """Root land and trochoidal fillet of the upper flank of tooth 0, from the involute
-    start (form radius) down to the middle of the adjacent tooth space.
+    start (form radius; on an undercut gear the point where the fillet cuts the involute)
+    down to the middle of the adjacent tooth space.
 
     Returns
     -------
@@ -53,13 +54,10 @@ def trochoid_fillet(pair: GearPair, gear: int, n_fillet: int = 40, n_root: int =
     xi, eta, nx, ny = rack_half_outline(pair.normal_module, pair.normal_pressure_angle,
                                         pair.helix_angle, pair.dedendum_coefficient,
                                         pair.root_fillet_coefficient, n_fillet=n_fillet,
-                                        n_tip=n_root)
+                                        n_tip=n_root, fillet_end=pair.fillet_end_angle[gear])
     pts = generate_from_rack(pair.pitch_radius[gear], pair.generating_profile_shift[gear],
                              pair.normal_module, xi, eta, nx, ny)
-    rot = math.pi / pair.teeth[gear] - math.pi / 2.0
-    c, s = math.cos(rot), math.sin(rot)
-    pts = pts @ np.array([[c, s], [-s, c]])
-    return pts[::-1]
+    return to_tooth_frame(pts, pair.teeth[gear])[::-1]
 
 
 def _arc(radius, angle_start, angle_end, n):

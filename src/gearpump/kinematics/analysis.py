@@ -23,16 +23,23 @@ from gearpump.results.kinematics import KinematicsResult
 
 #: normal backlash [m] used for the kinematic sweep of a tight (zero-backlash) mesh
 KINEMATIC_MIN_BACKLASH = 2e-7
+#: ... at most this fraction of the normal module [-], so that a tiny gear is not thinned
+#: out of shape (the verdict on a design does not depend on its absolute size)
+KINEMATIC_MIN_BACKLASH_PER_MODULE = 2e-4
 
 
-def with_minimum_backlash(pair: GearPair, minimum: float = KINEMATIC_MIN_BACKLASH) -> GearPair:
-    """The same pair with at least ``minimum`` [m] normal backlash, made by thinning.
+def with_minimum_backlash(pair: GearPair, minimum: float | None = None) -> GearPair:
+    r"""The same pair with at least ``minimum`` [m] normal backlash, made by thinning
+    (default :math:`\min(0.2\,\mu m,\; 2\cdot10^{-4} m_n)`).
 
     A tight mesh touches on both flanks; real pumps and ideal relief grooves see single-flank
     contact, so the kinematics of a zero-backlash pair is taken as its limit of vanishing
     backlash. For the Table 1 pump 0.2 um changes the full tooth space by 3e-5 and the
     displacement by 4e-7 (relative).
     """
+    if minimum is None:
+        minimum = min(KINEMATIC_MIN_BACKLASH,
+                      KINEMATIC_MIN_BACKLASH_PER_MODULE * pair.normal_module)
     if pair.normal_backlash >= minimum:
         return pair
     return build_gear_pair(

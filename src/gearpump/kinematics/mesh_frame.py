@@ -33,7 +33,8 @@ from shapely.geometry import LineString, Point, Polygon
 from gearpump.geometry.gear_pair import GearPair
 from gearpump.geometry.outline import tooth_outline
 
-_TIP_INFLATION = 5e-8  # [m] tip lands lie just outside the tip-disc polygon: no slivers
+#: [m] and [-] of m_n, the smaller: tip lands lie just outside the tip-disc polygon (no slivers)
+_TIP_INFLATION, _TIP_INFLATION_PER_MODULE = 5e-8, 5e-5
 
 
 def _rot(points, angle):
@@ -77,6 +78,7 @@ def build_templates(pair: GearPair, flank_points: int = 120, fillet_points: int 
     a = pair.center_distance
     ra1, ra2 = pair.tip_radius
     tip_points = 32
+    inflation = min(_TIP_INFLATION, _TIP_INFLATION_PER_MODULE * pair.normal_module)
     kw = dict(flank_points=flank_points, fillet_points=fillet_points, tip_points=tip_points)
     outlines = []
     for g in (0, 1):
@@ -84,7 +86,7 @@ def build_templates(pair: GearPair, flank_points: int = 120, fillet_points: int 
         r = np.hypot(t[:, 0], t[:, 1])
         ra = pair.tip_radius[g]
         on_tip = r >= ra * (1 - 1e-12)
-        t[on_tip] *= ((ra + _TIP_INFLATION) / r[on_tip])[:, None]
+        t[on_tip] *= ((ra + inflation) / r[on_tip])[:, None]
         outlines.append(t)
     uppers = tuple(o[len(o) // 2:] for o in outlines)
     x_c = (a * a + ra1 * ra1 - ra2 * ra2) / (2 * a)
@@ -109,7 +111,7 @@ def build_templates(pair: GearPair, flank_points: int = 120, fillet_points: int 
         u = max(u_s, 1e-6)
         sags.append((rb * u_a * du) ** 2 / (8.0 * rb * u))
     sag = max(sags)
-    seal = 3.0 * sag + 1e-9
+    seal = 3.0 * sag + min(1e-9, 1e-6 * pair.normal_module)
     psi_w = (float(pair.half_thickness_angle(0, pair.operating_pitch_radius[0])),
              float(pair.half_thickness_angle(1, pair.operating_pitch_radius[1])))
     # Coast flanks never seal: zero backlash is treated as the limit of vanishing backlash

@@ -56,7 +56,7 @@ class CheckReport:
 
 def collect_warnings(pump: PumpInput, pair: GearPair, displacement: float) -> list[str]:
     """Legal but suspicious values, one sentence each."""
-    warnings = []
+    warnings = pair.undercut_warnings()
     stated = pump.pump.stated_displacement
     if stated is not None:
         rel = stated / displacement - 1.0
