@@ -41,7 +41,9 @@ def test_check_json_is_si_and_finite(capsys):
     assert data["base_radius_m"][0] == pytest.approx(8.5e-3 * math.cos(math.radians(20)), rel=1e-12)
     assert all(k.endswith(("_m", "_deg", "_m3_per_rev")) or k in (
         "pump", "source", "teeth", "warnings", "transverse_contact_ratio", "overlap_ratio",
-        "total_contact_ratio", "generating_profile_shift", "flow_irregularity_closed_form")
+        "total_contact_ratio", "generating_profile_shift", "flow_irregularity_closed_form",
+        "undercut", "transverse_contact_ratio_nominal", "contact_ratio_undercut_loss",
+        "undercut_free_profile_shift")
         for k in data)
 
 

@@ -154,7 +154,8 @@ class GearPair:
             "root_radius_m": list(self.root_radius),
             "form_radius_m": list(self.form_radius),
             "involute_start_radius_m": list(self.form_radius),
-            "involute_start_roll_angle_rad": list(self.involute_start_roll_angle),
+            "involute_start_roll_angle_deg": [math.degrees(u)
+                                              for u in self.involute_start_roll_angle],
             "undercut": list(self.undercut),
             "transverse_contact_ratio_nominal": self.nominal_transverse_contact_ratio,
             "contact_ratio_undercut_loss": self.contact_ratio_undercut_loss,

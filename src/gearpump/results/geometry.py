@@ -49,6 +49,8 @@ class GeometryResult:
         for k, v in self.pair.to_dict().items():
             if isinstance(v, dict):
                 continue
+            if isinstance(v, list) and any(isinstance(b, bool) for b in v):
+                v = [int(b) for b in v]  # NetCDF attributes hold no booleans
             ds.attrs[k] = v
         ds.attrs["pump"] = self.pump.pump.name
         return ds
