@@ -216,7 +216,7 @@ BASE = dict(teeth=(14, 14), normal_module=2.8e-3, normal_pressure_angle=d2r(25),
 @pytest.mark.parametrize("change, key, text", [
     (dict(center_distance=0.05), "gears.center_distance", "contact ratio|interfere"),
     (dict(teeth=(9, 9), normal_pressure_angle=d2r(20), root_fillet_coefficient=0.38),
-     "gears.profile_shift[0]", "undercut: the tip of gear 2 reaches below the base circle"),
+     "gears.profile_shift[0]", "undercut: gear 1 .* contact ratio drops from 1.31.* to 0.69"),
     (dict(teeth=(8, 8), normal_module=1e-3, backlash=3e-5), "gears.profile_shift[0]",
      "undercut: gear 1 .* contact ratio drops from 1.20.* < 1"),
     (dict(profile_shift=(1.2, 0.0)), "gears.addendum_coefficient", "pointed"),

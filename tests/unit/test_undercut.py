@@ -15,6 +15,7 @@ and the fillet is its offset by the tip radius :math:`\\rho` towards the gear ce
 quarter turn.
 """
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -28,6 +29,7 @@ from gearpump.cli.main import main
 from gearpump.errors import InputError
 from gearpump.geometry import build_gear_pair
 from gearpump.geometry.outline import tooth_outline, trochoid_fillet
+from gearpump.geometry.undercut import mesh_overlap_area
 from gearpump.kinematics.analysis import with_minimum_backlash
 
 d2r = math.radians
@@ -174,6 +176,21 @@ def test_too_negative_shift_sum_is_refused_not_a_crash():
     assert err.value.key == "gears.profile_shift"
     inv = math.tan(d2r(15)) - d2r(15)
     assert f"> {-inv * 28 / (2 * math.tan(d2r(15))):.4f}" in err.value.rule
+
+
+def test_mating_tip_may_enter_the_undercut_recess():
+    # z2 = 14: the tip of gear 2 passes the interference point of gear 1 (s_A < 0 from the
+    # tip circles); the rack-cut recess takes it, contact starts at gear 1's involute start
+    g = build_gear_pair(**{**UNDERCUT, "teeth": (12, 14)})
+    rb1, rb2 = g.base_radius
+    g_total = g.center_distance * math.sin(g.operating_pressure_angle)
+    assert g_total - math.sqrt(g.tip_radius[1] ** 2 - rb2 ** 2) < 0
+    assert g.path_of_contact["s_A"] == pytest.approx(math.sqrt(g.form_radius[0] ** 2 - rb1 ** 2),
+                                                     rel=1e-12)
+    assert mesh_overlap_area(g) == 0.0
+    # the overlap detector sees a real interference: the same pair 0.05 m_n too close
+    closer = dataclasses.replace(g, center_distance=g.center_distance - 0.05 * g.normal_module)
+    assert mesh_overlap_area(closer) > 1e-4 * g.normal_module ** 2
 
 
 def test_severe_undercut_is_refused_with_the_rule():

@@ -21,10 +21,12 @@ import numpy as np
 from gearpump.errors import InputError
 from gearpump.geometry.generation import rack_fillet_centre
 from gearpump.geometry.involute import half_thickness_angle, inverse_involute, involute
-from gearpump.geometry.undercut import flank_end_depth, involute_start
+from gearpump.geometry.undercut import flank_end_depth, involute_start, mesh_overlap_area
 
 #: relative tolerance used for "equal" geometric comparisons [-]
 _REL_TOL = 1e-9
+#: overlap area of the meshing outlines [-, of m_n^2] above which a tip cuts a root
+_OVERLAP_TOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -403,18 +405,16 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     s_a = g_total - math.sqrt(ra2 ** 2 - rb2 ** 2)
     s_d = math.sqrt(ra1 ** 2 - rb1 ** 2)
     s_p = rb1 * math.tan(aw)
+    # a mating tip beyond the interference point enters the root below the base circle: an
+    # error unless that root is undercut (the recess the rack cut); checked on the outlines
+    tip_in_recess = []
     for i, beyond in enumerate((s_a < 0, s_d > g_total)):
-        if not beyond:
-            continue
-        where = f"the tip of gear {2 - i} reaches below the base circle of gear {i + 1}"
-        if starts[i].undercut:  # the mating tip enters the undercut recess: not modelled
-            raise InputError(f"gears.profile_shift[{i}]", (x1, x2)[i],
-                             f"undercut: {where}, into the undercut root of z = {(z1, z2)[i]} "
-                             f"(tip-to-fillet clearance is not modelled); needs x >= "
-                             f"{_undercut_free_shift(i):.4f} for no undercut, or a smaller tip "
-                             f"on gear {2 - i}")
-        raise InputError(tip_key, f"{2 * (ra2, ra1)[i] * 1e3:.6g} mm (gear {2 - i})",
-                         f"interference: {where}")
+        if beyond and not starts[i].undercut:
+            raise InputError(tip_key, f"{2 * (ra2, ra1)[i] * 1e3:.6g} mm (gear {2 - i})",
+                             f"interference: the tip of gear {2 - i} reaches below the base "
+                             f"circle of gear {i + 1}")
+        if beyond:
+            tip_in_recess.append(i)
     # an undercut flank carries no contact below its form radius: the path of contact is
     # shortened to the part where both flanks are involutes
     s_form1 = math.sqrt(form[0] ** 2 - rb1 ** 2)
@@ -454,7 +454,7 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
         poc[k] = t1 + s * d
         poc["s_" + k] = s
 
-    return GearPair(
+    pair = GearPair(
         teeth=(z1, z2), normal_module=mn, normal_pressure_angle=an, helix_angle=beta,
         facewidth=float(facewidth), profile_shift=(x1, x2), generating_profile_shift=(xg1, xg2),
         addendum_coefficient=ha, dedendum_coefficient=hf, root_fillet_coefficient=rho,
@@ -473,3 +473,14 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
         nominal_transverse_contact_ratio=eps_nominal,
         undercut_free_profile_shift=(_undercut_free_shift(0), _undercut_free_shift(1)),
     )
+    if tip_in_recess:
+        overlap = mesh_overlap_area(pair)
+        if overlap > _OVERLAP_TOL * mn * mn:
+            i = tip_in_recess[0]
+            raise InputError(
+                f"gears.profile_shift[{i}]", (x1, x2)[i],
+                f"interference: the tip of gear {2 - i} cuts into the undercut root of gear "
+                f"{i + 1} (z = {(z1, z2)[i]}; overlap {overlap / (mn * mn):.3g} m_n^2); needs "
+                f"x >= {_undercut_free_shift(i):.4f} for no undercut, or a smaller tip on "
+                f"gear {2 - i}")
+    return pair

@@ -144,3 +144,30 @@ def involute_start(*, teeth, reference_radius, base_radius, reference_thickness,
     return InvoluteStart(radius=radius_s, roll_angle=math.sqrt(radius_s ** 2 - rb ** 2) / rb,
                          fillet_end=float(phi_s), undercut=True,
                          fillet_thickness=thinnest(phi_s))
+
+
+def mesh_overlap_area(pair, samples: int = 32) -> float:
+    r"""Largest area [m^2] shared by the outlines of the two gears over one mesh cycle.
+
+    The gears are placed as they mesh (tooth 0 of gear 1 at :math:`\theta_1`, gear 2 turned by
+    :math:`-(z_1/z_2)(\theta_1 + \psi_{w1}) - \psi_{w2}` about :math:`O_2`), five teeth of each
+    around the line of centres, at ``samples`` angles over a pitch. Conjugate flanks only
+    touch (their polygons lie inside the true curves), so any positive area is interference:
+    a mating tip cutting into the (undercut) root.
+    """
+    from shapely.geometry import Polygon
+
+    from gearpump.geometry.outline import gear_outline
+
+    z1, z2 = pair.teeth
+    psi1 = float(pair.half_thickness_angle(0, pair.operating_pitch_radius[0]))
+    psi2 = float(pair.half_thickness_angle(1, pair.operating_pitch_radius[1]))
+    near = range(-2, 3)
+    shift = np.array([pair.center_distance, 0.0])
+    worst = 0.0
+    for theta1 in np.linspace(-math.pi / z1, math.pi / z1, samples, endpoint=False):
+        theta2 = math.pi - (z1 / z2) * (theta1 + psi1) - psi2
+        g1 = Polygon(gear_outline(pair, 0, rotation=theta1, teeth=near))
+        g2 = Polygon(gear_outline(pair, 1, rotation=theta2, teeth=near) + shift)
+        worst = max(worst, g1.intersection(g2).area)
+    return worst
