@@ -18,11 +18,12 @@ quarter turn.
 import dataclasses
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
+from scipy.optimize import brentq, minimize_scalar
 from shapely.geometry import LineString, Point
 
 from gearpump.cli.main import main
@@ -193,12 +194,50 @@ def test_mating_tip_may_enter_the_undercut_recess():
     assert mesh_overlap_area(closer) > 1e-4 * g.normal_module ** 2
 
 
-def test_severe_undercut_is_refused_with_the_rule():
+def rack_disc_clearance(pair, gear, point):
+    """Smallest signed distance [m] (normal section) from a gear point to the cutter's tip
+    rounding disc over the whole rolling: 0 for a point of the envelope (touched once, never
+    covered), < 0 when the cutter would cut it away."""
+    m, alpha, c = pair.normal_module, pair.normal_pressure_angle, math.cos(pair.helix_angle)
+    rho = pair.root_fillet_coefficient * m
+    r, z = pair.pitch_radius[gear], pair.teeth[gear]
+    eta_c = -pair.dedendum_coefficient * m + rho
+    xi_c = math.pi * m / 4 + eta_c * math.tan(alpha) - rho / math.cos(alpha)
+    back = math.pi / 2 - math.pi / z  # tooth frame -> frame with the cut space on +y
+    px = math.cos(back) * point[0] - math.sin(back) * point[1]
+    py = math.sin(back) * point[0] + math.cos(back) * point[1]
+
+    def f(t):
+        ca, sa = math.cos(t / r), math.sin(t / r)
+        xi = ca * px + sa * py - t
+        eta = -sa * px + ca * py - r - pair.generating_profile_shift[gear] * m
+        return math.hypot(xi * c - xi_c, eta - eta_c) - rho
+
+    ts = np.linspace(-2 * m, 4 * m, 6001)
+    k = int(np.argmin([f(t) for t in ts]))
+    best = minimize_scalar(f, bounds=(ts[max(k - 1, 0)], ts[min(k + 1, len(ts) - 1)]),
+                           method="bounded", options={"xatol": 1e-16 * m})
+    return best.fun
+
+
+@pytest.mark.parametrize("beta", [0.0, 15.0])
+def test_cutter_touches_every_fillet_point_and_never_covers_it(beta):
+    g = build_gear_pair(**{**UNDERCUT, "helix_angle": d2r(beta)})
+    fillet = trochoid_fillet(g, 0, n_fillet=25, n_root=1)[:-1]
+    worst = max(abs(rack_disc_clearance(g, 0, p)) for p in fillet)
+    assert worst < 1e-10 * g.normal_module
+
+
+@pytest.mark.parametrize("design, text", [
+    (dict(teeth=(8, 8), normal_pressure_angle=d2r(25)), "contact ratio drops.*x >= 0.36"),
+    (dict(teeth=(5, 5), normal_pressure_angle=d2r(14.5), profile_shift=(-0.6, 0.5)),
+     "root fillets of gear 1 .* cut the tooth off"),
+])
+def test_severe_undercut_is_refused_with_the_rule(design, text):
     with pytest.raises(InputError) as err:
-        build_gear_pair(teeth=(8, 8), normal_module=1e-3, normal_pressure_angle=d2r(25),
-                        facewidth=0.01, backlash=3e-5)
+        build_gear_pair(**{**dict(normal_module=1e-3, facewidth=0.01, backlash=3e-5), **design})
     assert err.value.key == "gears.profile_shift[0]"
-    assert "contact ratio drops" in err.value.rule and "x >= 0.36" in err.value.rule
+    assert re.search(text, err.value.rule)
 
 
 @pytest.mark.parametrize("design", [
