@@ -246,7 +246,13 @@ def test_random_valid_designs(dsg):
     assert pair.center_distance >= pair.tight_mesh_center_distance
     assert pair.transverse_contact_ratio >= 1.0
     assert pair.normal_backlash == pytest.approx(dsg["j"], rel=1e-9)
-    res = analyse_kinematics(pair, speed=1.0, angular_step=d2r(1.0))
+    try:
+        res = analyse_kinematics(pair, speed=1.0, angular_step=d2r(1.0))
+    except InputError as exc:  # contact ratio so near 1 that 1 deg misses the double contact
+        assert exc.key == "kinematics.angular_step"
+        assert (pair.transverse_contact_ratio - 1) * 360 / pair.teeth[0] < 2.0 * 1.0001
+        assume(False)
+        return
     a = res.dataset.attrs
     assert a["displacement_m3_per_rev"] == pytest.approx(a["displacement_closed_form_m3_per_rev"],
                                                          rel=5e-3)
@@ -254,6 +260,26 @@ def test_random_valid_designs(dsg):
     n = len(q) // pair.teeth[0]
     np.testing.assert_allclose(q, np.roll(q, n), rtol=1e-12)
     assert np.all(np.isfinite(q))
+
+
+def test_step_coarser_than_the_double_contact_is_refused():
+    # an undercut 11/14 pair at 18 deg: contact ratio 1.0008 on the shortened flank, so two
+    # teeth share the load for 0.026 deg per cycle; at 0.5 deg the displacement was 20 % off
+    pair = build_gear_pair(teeth=(11, 14), normal_module=1.9109e-3,
+                           normal_pressure_angle=d2r(18), facewidth=0.019,
+                           profile_shift=(0.15625, -0.09375), backlash=52.67e-6,
+                           root_fillet_coefficient=0.25)
+    assert pair.undercut == (True, True) and pair.transverse_contact_ratio < 1.001
+    with pytest.raises(InputError, match="two teeth share the load for only 0.02"):
+        analyse_kinematics(pair, 1.0, angular_step=d2r(0.5))
+    # undercut 13/13, contact ratio 1.038 (window 1.06 deg): 1 deg was 17 % off, 0.5 deg exact
+    pair = build_gear_pair(teeth=(13, 13), normal_module=1e-3, normal_pressure_angle=d2r(20),
+                           facewidth=0.01, profile_shift=(-0.1, -0.1), backlash=3e-5)
+    with pytest.raises(InputError, match="kinematics.angular_step"):
+        analyse_kinematics(pair, 1.0, angular_step=d2r(1.0))
+    a = analyse_kinematics(pair, 1.0, angular_step=d2r(0.5)).dataset.attrs
+    assert a["displacement_m3_per_rev"] == pytest.approx(a["displacement_closed_form_m3_per_rev"],
+                                                         rel=1e-4)
 
 
 def test_pocket_alive_across_the_cycle_boundary_counts_once():

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm import tqdm
 
+from gearpump.errors import InputError
 from gearpump.geometry.gear_pair import GearPair
 from gearpump.kinematics.mesh_frame import (
     build_templates,
@@ -57,6 +58,26 @@ class TransverseCycle:
     contact_count: np.ndarray     # (n,) loaded-flank contacts
 
 
+def check_double_contact_resolved(pair: GearPair, step: float, requested_step: float) -> None:
+    r"""Refuse a step [rad] that cannot see the two-contact phase of the mesh cycle.
+
+    Two teeth are in contact for :math:`(\varepsilon_\alpha - 1)\,2\pi/z_1` of driving-gear
+    rotation per cycle; a step longer than half of that can miss the trapped pocket and the
+    hand-over of the sealing contact (displacement 20-35 % off at
+    :math:`\varepsilon_\alpha = 1.001`-1.02 and 0.5 deg, 17 % for undercut 13/13 and 10/9
+    pairs with 1.06 and 1.5 steps per window; within 1e-3 from two steps per window).
+    Undercut pairs, whose contact ratio is cut on the shortened flank, reach such values.
+    """
+    window = (pair.transverse_contact_ratio - 1.0) * 2.0 * math.pi / pair.teeth[0]
+    if step > 0.5 * window:
+        raise InputError(
+            "kinematics.angular_step", f"{math.degrees(requested_step):.4g} deg",
+            f"too coarse for this pair: two teeth share the load for only "
+            f"{math.degrees(window):.3g} deg per mesh cycle (contact ratio "
+            f"{pair.transverse_contact_ratio:.4f}); use a step of at most half of that, "
+            f"{math.degrees(0.5 * window):.3g} deg")
+
+
 def sweep_mesh_cycle(pair: GearPair, angular_step: float, flank_points: int = 120,
                      progress: bool = False) -> TransverseCycle:
     """Compute :class:`TransverseCycle` at (about) ``angular_step`` [rad]."""
@@ -64,6 +85,7 @@ def sweep_mesh_cycle(pair: GearPair, angular_step: float, flank_points: int = 12
     pitch = 2 * math.pi / z1
     n = max(8, int(round(pitch / angular_step)))
     step = pitch / n
+    check_double_contact_resolved(pair, step, angular_step)
     tpl = build_templates(pair, flank_points=flank_points)
     curve1 = np.full(z1 * n, np.nan)
     curve2 = np.full(z2 * n, np.nan)
