@@ -36,6 +36,7 @@ from tqdm import tqdm
 from gearpump.geometry.gear_pair import GearPair
 from gearpump.kinematics.analysis import with_minimum_backlash
 from gearpump.kinematics.mesh_frame import build_templates
+from gearpump.kinematics.sweep import check_double_contact_resolved
 from gearpump.lp.mesh_cells import analyse_frame, port_arcs
 
 TABLES_VERSION = 2
@@ -226,6 +227,7 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
     pitch = 2 * math.pi / z1
     n = max(8, int(round(pitch / angular_step)))
     step = pitch / n
+    check_double_contact_resolved(pair, step, angular_step)
     tpl = build_templates(pair, flank_points=flank_points)
     arcs = port_arcs(tpl, outlet_angle, inlet_angle)
     lens = tpl.lens_half_angle

@@ -117,11 +117,17 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
     the slow transients (chambers, load) then die out on cheap cycles.
     """
     t_start = time.perf_counter()
+    first = None
     if (sequencing and initial is None and tables is None
             and pump.kinematics.angular_step < 0.75 * COARSE_STEP):
         coarse = pump.model_copy(update={"kinematics": pump.kinematics.model_copy(
             update={"angular_step": COARSE_STEP})})
-        first = solve_lp(coarse, progress=progress, use_cache=use_cache, sequencing=False)
+        try:
+            first = solve_lp(coarse, progress=progress, use_cache=use_cache, sequencing=False)
+        except InputError as exc:  # the coarse step cannot resolve this mesh: start cold
+            if exc.key != "kinematics.angular_step":
+                raise
+    if first is not None:
         initial = first.pressures[0].copy()
         initial_load = first.load_k
         lp_pre = first.preprocessing_time
