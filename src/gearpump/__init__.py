@@ -12,3 +12,7 @@ Everything below ``config`` works in SI units on plain floats and numpy arrays.
 """
 
 __version__ = "0.1.0"
+
+from gearpump.jit_cache import ensure_numba_cache as _ensure_numba_cache  # noqa: E402
+
+_ensure_numba_cache()

@@ -41,6 +41,11 @@ class InputError(ValueError):
         self.rule = rule
         super().__init__(self.one_line())
 
+    def __reduce__(self):
+        # rebuilt from its three parts, so that a refusal raised in a worker process reaches
+        # the parent intact (the default pickles only the message)
+        return (type(self), (self.key, self.value, self.rule))
+
     def one_line(self) -> str:
         value = self.value
         if isinstance(value, str):

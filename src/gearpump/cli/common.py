@@ -50,22 +50,19 @@ def print_json(data: dict):
 
 def check_output_path(key: str, path) -> None:
     """Refuse, before any computation, an output file that cannot be written: a directory, a
-    missing or read-only parent folder."""
-    import os
+    device, FIFO or socket, a read-only file, a symbolic link to anything but a regular file, a
+    missing folder or one that takes no new file (:func:`gearpump.results.io.probe_target`)."""
     from pathlib import Path
+
+    from gearpump.results.io import declare_output, probe_target
 
     if not path:
         return
     p = Path(path)
-    if p.is_dir():
-        raise InputError(key, str(path), "is a directory; give a file name")
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError(key, str(path), f"the folder {parent} does not exist")
-    if not os.access(parent, os.W_OK):
-        raise InputError(key, str(path), f"the folder {parent} is not writable")
     if not p.name or p.name.startswith(".") and p.suffix == "":
         raise InputError(key, str(path), "needs a file name")
+    probe_target(key, p)
+    declare_output(key, p)
 
 
 def check_plot_path(path) -> None:

@@ -1,13 +1,21 @@
 """Entry point of the ``gearpump`` command.
 
 Bad input prints one line ``error: KEY = VALUE: RULE`` and exits with status 2; no traceback
-is ever shown to a user (set ``GEARPUMP_DEBUG=1`` to see one for an internal error).
+is ever shown to a user (set ``GEARPUMP_DEBUG=1`` to see one for an internal error). A fault of
+the environment (an ``OSError``: a file that cannot be read or written, a full disk; memory
+exhausted) is reported the same way, naming the path and the operating-system reason.
+
+SIGTERM and SIGHUP end the run like Ctrl-C: as an exception in the main thread, so that every
+``finally`` block runs (temporary ``.part`` files are removed, worker processes stopped), then
+exit status 128 + the signal number.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
+import signal
 import sys
 
 from gearpump import __version__
@@ -53,6 +61,43 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(BaseException):
+    """The run received SIGTERM or SIGHUP (raised in the main thread by the handler)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _raise_terminated(signum, frame):
+    raise Terminated(signum)
+
+
+@contextlib.contextmanager
+def _terminate_as_exception():
+    """Turn SIGTERM/SIGHUP into :class:`Terminated` for the enclosed run (main thread only)."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {}
+    for signum in (signal.SIGTERM, getattr(signal, "SIGHUP", None)):
+        if signum is not None:
+            previous[signum] = signal.signal(signum, _raise_terminated)
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+def _os_error_line(exc: OSError) -> str:
+    where = exc.filename if exc.filename is not None else "operating system"
+    reason = exc.strerror or str(exc) or type(exc).__name__
+    return f"error: {abbreviate(str(where))}: {abbreviate(reason, 200)}"
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -62,7 +107,7 @@ def main(argv=None) -> int:
     from gearpump.budget import time_budget
 
     try:
-        with time_budget(getattr(args, "max_time", None)):
+        with _terminate_as_exception(), time_budget(getattr(args, "max_time", None)):
             return int(args.run(args) or 0)
     except InputError as exc:
         print(f"error: {exc.one_line()}", file=sys.stderr)
@@ -70,6 +115,18 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except Terminated as exc:
+        print(f"terminated by signal {exc.signum}", file=sys.stderr)
+        return 128 + exc.signum
+    except OSError as exc:  # the environment, not the input: a file, a folder, the disk
+        if os.environ.get("GEARPUMP_DEBUG"):
+            raise
+        print(_os_error_line(exc), file=sys.stderr)
+        return 2
+    except MemoryError:
+        print("error: memory: the run needs more memory than is available; use a coarser "
+              "kinematics.angular_step or fewer points", file=sys.stderr)
+        return 2
     except Exception as exc:  # never a traceback for users
         if os.environ.get("GEARPUMP_DEBUG"):
             raise

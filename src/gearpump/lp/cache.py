@@ -3,21 +3,47 @@
 The tables depend only on the gear pair, the port angles, the relief grooves and the
 kinematic settings, not on the operating point: a map of operating points, or a study of
 clearances, computes them once. Files live in ``$GEARPUMP_CACHE`` (default
-``~/.cache/gearpump``) under ``lp-tables/``, named by a hash of every input
-(:func:`gearpump.lp.tables.tables_key`); they are written atomically. A file that cannot be
-read is recomputed; a cache folder that cannot be written is skipped silently.
+``~/.cache/gearpump``) under ``lp-tables/``, named ``KEY.npz`` after a hash of every input
+(:func:`gearpump.lp.tables.tables_key`).
+
+Format (:data:`CACHE_FORMAT`): an uncompressed NumPy ``.npz`` without pickles holding one
+array per :class:`~gearpump.lp.tables.CycleTables` field plus three strings: ``_format``,
+``_key`` (the input hash the entry was built for) and ``_checksum`` (SHA-256 of every field's
+name, dtype, shape and bytes). An entry is used only if it reads, its format and key are the
+expected ones, its checksum holds and its arrays have the shapes of its own frame and tooth
+counts. Anything else (a truncated, empty or damaged file, another geometry's tables copied
+under this name, edited values) is reported in one line on stderr, rebuilt and replaced.
+
+Entries are written atomically (:func:`gearpump.atomic_files.replace_file_bytes`): two processes
+building the same entry at once both succeed, and the last rename wins with identical content.
+A cache folder that cannot be used (not enterable, not writable, a file in its place, a full
+disk) costs one warning line per run, and the tables are computed without it.
 """
 
 from __future__ import annotations
 
+import hashlib
+import io
 import os
+import sys
 import tempfile
 from dataclasses import fields
 from pathlib import Path
 
 import numpy as np
 
+from gearpump.atomic_files import remove_stale_parts, replace_file_bytes
 from gearpump.lp.tables import CycleTables, build_cycle_tables, tables_key
+
+CACHE_FORMAT = "gearpump-lp-tables-1"
+
+#: set in the environment once the unusable-cache warning is shown, so that worker processes
+#: started afterwards do not repeat it
+_WARNED_ENV = "_GEARPUMP_CACHE_WARNED"
+
+
+class CacheEntryError(Exception):
+    """A cache entry that must not be used; the message says why."""
 
 
 def cache_dir() -> Path:
@@ -26,41 +52,119 @@ def cache_dir() -> Path:
     return Path(root) / "lp-tables"
 
 
-def _save(path: Path, tables: CycleTables) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    arrays = {f.name: np.asarray(getattr(tables, f.name)) for f in fields(tables)}
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".npz.tmp")
+def _warn(message: str) -> None:
+    print(f"gearpump: warning: {message}", file=sys.stderr)
+
+
+def _warn_unusable(folder: Path, exc: OSError) -> None:
+    if os.environ.get(_WARNED_ENV):
+        return
+    os.environ[_WARNED_ENV] = "1"
+    _warn(f"the LP table cache {folder} cannot be used ({exc.strerror or type(exc).__name__}); "
+          "computing without it")
+
+
+def check_cache_usable() -> bool:
+    """Whether the cache folder exists or can be made, and takes a new file; warns once per
+    run (and for the workers it starts afterwards) when it cannot."""
+    folder = cache_dir()
     try:
-        with os.fdopen(fd, "wb") as handle:
-            np.savez(handle, **arrays)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=folder, prefix=".probe.", suffix=".part")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        _warn_unusable(folder, exc)
+        return False
+    return True
 
 
-def _load(path: Path) -> CycleTables:
-    with np.load(path) as data:
-        values = {}
-        for f in fields(CycleTables):
-            v = data[f.name]
-            if f.name in ("step",):
-                v = float(v)
-            elif f.name == "in_window":
-                v = v.astype(bool)
-            elif f.name == "n_steps":
-                v = int(v)
-            elif f.name in ("teeth",):
-                v = (int(v[0]), int(v[1]))
-            elif f.name in ("full_area", "tip_land", "mid_thickness"):
-                v = (float(v[0]), float(v[1]))
-            values[f.name] = v
+def _checksum(arrays: dict) -> str:
+    digest = hashlib.sha256()
+    for name in sorted(arrays):
+        value = np.ascontiguousarray(arrays[name])
+        digest.update(f"{name}|{value.dtype.str}|{value.shape}|".encode())
+        digest.update(value.tobytes())
+    return digest.hexdigest()
+
+
+def _entry_bytes(tables: CycleTables, key: str) -> bytes:
+    arrays = {f.name: np.asarray(getattr(tables, f.name)) for f in fields(tables)}
+    buffer = io.BytesIO()
+    np.savez(buffer, _format=np.array(CACHE_FORMAT), _key=np.array(key),
+             _checksum=np.array(_checksum(arrays)), **arrays)
+    return buffer.getvalue()
+
+
+def _tables_from(arrays: dict) -> CycleTables:
+    values = {}
+    for name, v in arrays.items():
+        if name == "step":
+            v = float(v)
+        elif name == "in_window":
+            v = v.astype(bool)
+        elif name == "n_steps":
+            v = int(v)
+        elif name == "teeth":
+            v = (int(v[0]), int(v[1]))
+        elif name in ("full_area", "tip_land", "mid_thickness"):
+            v = (float(v[0]), float(v[1]))
+        values[name] = v
     return CycleTables(**values)
+
+
+def _check_shapes(t: CycleTables) -> None:
+    n, big_z = t.n_steps, sum(t.teeth)
+    for f in fields(t):
+        v = getattr(t, f.name)
+        if isinstance(v, np.ndarray) and v.shape[:1] != (n,):
+            raise CacheEntryError(f"has {f.name} of shape {v.shape} for {n} frames")
+        if f.name in ("area", "port_outlet", "jump", "in_window") and v.shape[1] != big_z:
+            raise CacheEntryError(f"has {f.name} for {v.shape[1]} spaces, not {big_z}")
+    if not (np.all(np.isfinite(t.area)) and np.all(t.area > 0)):
+        raise CacheEntryError("has areas that are not finite and positive")
+
+
+def _load(path: Path, key: str) -> CycleTables:
+    """The tables of the entry at ``path``; :class:`CacheEntryError` if it must not be used."""
+    names = [f.name for f in fields(CycleTables)]
+    try:
+        # read whole into memory: np.load leaves the file open when a damaged zip fails
+        with np.load(io.BytesIO(path.read_bytes()), allow_pickle=False) as data:
+            present = set(data.files)
+            if "_checksum" not in present:
+                raise CacheEntryError("has no checksum (an older or foreign file)")
+            if str(data["_format"]) != CACHE_FORMAT:
+                raise CacheEntryError(f"has format {str(data['_format'])!r}")
+            if str(data["_key"]) != key:
+                raise CacheEntryError(f"was built for other inputs (key {str(data['_key'])})")
+            missing = [n for n in names if n not in present]
+            if missing:
+                raise CacheEntryError(f"lacks {', '.join(missing)}")
+            arrays = {n: data[n] for n in names}
+            stored = str(data["_checksum"])
+    except CacheEntryError:
+        raise
+    except Exception as exc:      # truncated, empty, not a zip, a damaged member, ...
+        raise CacheEntryError(f"cannot be read ({type(exc).__name__})") from None
+    if _checksum(arrays) != stored:
+        raise CacheEntryError("fails its checksum (damaged or edited)")
+    try:
+        tables = _tables_from(arrays)
+    except (TypeError, ValueError, IndexError) as exc:
+        raise CacheEntryError(f"has malformed fields ({type(exc).__name__})") from None
+    _check_shapes(tables)
+    return tables
+
+
+def _save(path: Path, tables: CycleTables, key: str) -> None:
+    remove_stale_parts(path)
+    replace_file_bytes(path, _entry_bytes(tables, key))
 
 
 def cached_cycle_tables(pair, pump, grooves, use_cache: bool = True,
                         progress: bool = False) -> CycleTables:
-    """The tables of ``pump``'s geometry, from the cache when present."""
+    """The tables of ``pump``'s geometry, from the cache when a valid entry is there."""
     step = pump.kinematics.angular_step
     points = pump.kinematics.flank_points
     casing = pump.casing
@@ -69,17 +173,18 @@ def cached_cycle_tables(pair, pump, grooves, use_cache: bool = True,
         return build_cycle_tables(pair, casing.outlet_port_angle, casing.inlet_port_angle,
                                   grooves, step, flank_points=points, progress=progress)
 
-    if not use_cache:
+    if not use_cache or not check_cache_usable():
         return build()
-    path = cache_dir() / f"{tables_key(pair, casing, step, points)}.npz"
-    if path.exists():
+    key = tables_key(pair, casing, step, points)
+    path = cache_dir() / f"{key}.npz"
+    if os.path.lexists(path):
         try:
-            return _load(path)
-        except (OSError, KeyError, ValueError):
-            pass
+            return _load(path, key)
+        except CacheEntryError as exc:
+            _warn(f"LP table cache entry {path} {exc}; rebuilt")
     tables = build()
     try:
-        _save(path, tables)
-    except OSError:
-        pass
+        _save(path, tables, key)
+    except OSError as exc:
+        _warn_unusable(path.parent, exc)
     return tables

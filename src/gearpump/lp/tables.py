@@ -187,28 +187,26 @@ def _frames_chunk(job):
 
 def _all_frames(tpl, arcs, grooves, n, step, progress, workers):
     """The frame analyses in order, on ``workers`` processes (all cores by default)."""
-    import multiprocessing
     import os
+
+    from gearpump.parallel import in_worker, map_in_processes
 
     thetas = [i * step for i in range(n)]
     workers = workers or (os.cpu_count() or 1)
-    if multiprocessing.parent_process() is not None:
+    if in_worker():
         workers = 1          # already a worker of a sweep: the cores are taken
     if workers <= 1 or n < 60:
         return [analyse_frame(tpl, t, arcs, grooves)
                 for t in tqdm(thetas, disable=not progress, desc="LP geometry", unit="frame",
                               leave=False)]
-    from concurrent.futures import ProcessPoolExecutor
-
     chunks = [thetas[k::workers * 4] for k in range(workers * 4)]
     out = [None] * n
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        jobs = [(tpl, arcs, grooves, c) for c in chunks]
-        for k, result in enumerate(tqdm(pool.map(_frames_chunk, jobs), total=len(jobs),
-                                        disable=not progress, desc="LP geometry",
-                                        unit="chunk", leave=False)):
-            for j, cells in enumerate(result):
-                out[k + j * workers * 4] = cells
+    jobs = [(tpl, arcs, grooves, c) for c in chunks]
+    results = map_in_processes(_frames_chunk, jobs, workers, progress=progress,
+                               desc="LP geometry", unit="chunk")
+    for k, result in enumerate(results):
+        for j, cells in enumerate(result):
+            out[k + j * workers * 4] = cells
     return out
 
 

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from gearpump.results.io import write_atomic, write_text_atomic
+from gearpump.results.io import write_netcdf_atomic, write_text_atomic
 
 DOF_LABELS = ("x1", "y1", "theta1", "x2", "y2", "theta2")
 
@@ -59,7 +59,7 @@ class ModalResult:
 
     def save(self, path) -> Path:
         ds = self.dataset()
-        return write_atomic(path, lambda p: ds.to_netcdf(p, engine="h5netcdf"))
+        return write_netcdf_atomic(path, ds)
 
     def plot_modes(self):
         import matplotlib.pyplot as plt
@@ -124,7 +124,7 @@ class SweepResult:
         self.dataset = dataset
 
     def save(self, path) -> Path:
-        return write_atomic(path, lambda p: self.dataset.to_netcdf(p, engine="h5netcdf"))
+        return write_netcdf_atomic(path, self.dataset)
 
     @classmethod
     def load(cls, path) -> SweepResult:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import xarray as xr
 
-from gearpump.results.io import write_atomic, write_text_atomic
+from gearpump.results.io import write_netcdf_atomic, write_text_atomic
 from gearpump.results.kinematics import KinematicsResult
 
 #: JSON keys that ``gearpump geometry --json`` always prints (public interface, issue #2)
@@ -56,7 +56,7 @@ class GeometryResult:
     def save(self, path) -> Path:
         """NetCDF with the kinematics and the pair's scalars (atomic)."""
         ds = self.dataset()
-        return write_atomic(path, lambda p: ds.to_netcdf(p, engine="h5netcdf"))
+        return write_netcdf_atomic(path, ds)
 
     def save_json(self, path) -> Path:
         return write_text_atomic(path, self.to_json() + "\n")

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from gearpump.results.io import write_atomic
+from gearpump.results.io import write_netcdf_atomic
 
 
 class KinematicsResult:
@@ -29,7 +29,7 @@ class KinematicsResult:
     # --- persistence -------------------------------------------------------------------
     def save(self, path):
         """Write NetCDF (atomically) and return the path."""
-        return write_atomic(path, lambda p: self.dataset.to_netcdf(p, engine="h5netcdf"))
+        return write_netcdf_atomic(path, self.dataset)
 
     @classmethod
     def load(cls, path) -> KinematicsResult:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from gearpump.results.io import write_atomic
+from gearpump.results.io import write_netcdf_atomic
 
 
 class LoadsResult:
@@ -72,7 +72,7 @@ class LoadsResult:
         }
 
     def save(self, path):
-        return write_atomic(path, lambda p: self.dataset.to_netcdf(p, engine="h5netcdf"))
+        return write_netcdf_atomic(path, self.dataset)
 
     @classmethod
     def load(cls, path) -> LoadsResult:

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from gearpump.results.io import write_atomic
+from gearpump.results.io import write_netcdf_atomic
 
 #: keys of ``gearpump lp --json`` (issue #4 contract; extend, do not rename)
 REQUIRED_JSON_KEYS = ("volumetric_efficiency", "mean_outlet_flow_m3_s", "theoretical_flow_m3_s",
@@ -137,7 +137,7 @@ class LPResult:
         return out
 
     def save(self, path):
-        return write_atomic(path, lambda p: self.dataset.to_netcdf(p, engine="h5netcdf"))
+        return write_netcdf_atomic(path, self.dataset)
 
     @classmethod
     def load(cls, path) -> LPResult:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from gearpump.results.io import write_atomic
+from gearpump.results.io import write_netcdf_atomic
 
 
 class ValidationResult:
@@ -59,7 +59,7 @@ class ValidationResult:
         }
 
     def save(self, path):
-        return write_atomic(path, lambda p: self.dataset.to_netcdf(p, engine="h5netcdf"))
+        return write_netcdf_atomic(path, self.dataset)
 
     def plot(self, path) -> list:
         """Parity plot (FILE) and eta_v against speed for each pressure (FILE_conditions)."""

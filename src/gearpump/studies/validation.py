@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 import os
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
@@ -62,17 +61,18 @@ def _eta(job):
 
 
 def predict(pumps, micromotion: bool = False, workers: int | None = None, progress: bool = False):
-    """Predicted eta_v of each pump, in parallel processes (one per core by default)."""
+    """Predicted eta_v of each pump, in parallel processes (one per core by default); the
+    workers die with this process (:mod:`gearpump.parallel`)."""
+    from gearpump.lp.cache import check_cache_usable
+    from gearpump.parallel import map_in_processes
+
     jobs = [(p, micromotion) for p in pumps]
     workers = workers or min(len(jobs), os.cpu_count() or 1)
     if workers <= 1 or len(jobs) <= 1:
         return np.array([_eta(j) for j in jobs])
-    from tqdm import tqdm
-
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        out = list(tqdm(pool.map(_eta, jobs), total=len(jobs), disable=not progress,
-                        desc="validation", unit="point", leave=False))
-    return np.array(out)
+    check_cache_usable()     # one warning here, not one per worker, if the cache is unusable
+    return np.array(map_in_processes(_eta, jobs, workers, progress=progress, desc="validation",
+                                     unit="point"))
 
 
 def run_validation(pump: PumpInput, path, micromotion: bool = False, progress: bool = False,
