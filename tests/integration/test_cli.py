@@ -153,8 +153,8 @@ def test_missing_file_and_bad_plot_suffix(capsys, tmp_path):
 def test_atomic_write_leaves_nothing_on_failure(tmp_path):
     target = tmp_path / "out.nc"
 
-    def failing(path):
-        Path(path).write_text("half")
+    def failing(buffer):          # the writer fills an in-memory buffer (results.io)
+        buffer.write(b"half")
         raise RuntimeError("disk full")
 
     with pytest.raises(RuntimeError):

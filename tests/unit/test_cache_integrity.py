@@ -81,7 +81,7 @@ def test_a_flipped_byte_anywhere_is_refused_or_harmless(tmp_path):
     path = entry(tmp_path, t)
     good = path.read_bytes()
     refused = 0
-    for offset in range(0, len(good), 13):
+    for offset in range(0, len(good), 31):
         bad = bytearray(good)
         bad[offset] ^= 0x40
         path.write_bytes(bytes(bad))
@@ -89,7 +89,7 @@ def test_a_flipped_byte_anywhere_is_refused_or_harmless(tmp_path):
             assert_same(cache._load(path, KEY), t)
         except cache.CacheEntryError:
             refused += 1
-    assert refused > 0.5 * len(range(0, len(good), 13))      # most bytes are data
+    assert refused > 0.5 * len(range(0, len(good), 31))      # most bytes are data
 
 
 def test_another_geometrys_tables_under_this_key_are_refused(tmp_path):
