@@ -239,17 +239,24 @@ TWO_CORES = "import os\nos.cpu_count = lambda: 2"
 ])
 def test_workers_die_with_a_killed_parent(tmp_path, argv):
     proc = gearpump(tmp_path, *argv, pre=TWO_CORES)
+    workers = []
     try:
-        workers = wait_for(lambda: children(proc.pid))
+        wait_for(lambda: children(proc.pid))
         time.sleep(0.5)
         workers = children(proc.pid)
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait(timeout=10)
-        wait_for(lambda: not any(alive(w) for w in workers), timeout=5)
+        deadline = time.monotonic() + 5.0
+        while any(alive(w) for w in workers) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        survivors = [w for w in workers if alive(w)]
     finally:
         proc.kill()
-        proc.communicate()
-    assert workers
+        for w in workers:            # never leave an orphan behind, even when the test fails
+            if alive(w):
+                os.kill(w, signal.SIGKILL)
+        proc.communicate(timeout=30)
+    assert workers and survivors == []
 
 
 # --- caches -----------------------------------------------------------------------------------
