@@ -47,6 +47,22 @@ def parts(folder):
 
 # --- output targets --------------------------------------------------------------------------
 
+@pytest.fixture(autouse=True)
+def renames_stay_in_tmp_path(monkeypatch, tmp_path):
+    """Safety belt: in this process, no file outside tmp_path may be renamed onto. A regression
+    in the target checks then fails the test instead of replacing /dev/null (as root)."""
+    real_replace = os.replace
+
+    def guarded(src, dst, *args, **kwargs):
+        resolved = Path(os.path.realpath(dst))
+        assert resolved.is_relative_to(Path(os.path.realpath(tmp_path))) or \
+            resolved.is_relative_to(Path(os.path.realpath(os.environ.get(
+                "GEARPUMP_CACHE", tmp_path)))), f"rename onto {dst} outside the test folder"
+        return real_replace(src, dst, *args, **kwargs)
+
+    monkeypatch.setattr(os, "replace", guarded)
+
+
 @pytest.mark.parametrize("target", ["/dev/null", "/dev/zero", "/proc/x.nc", "/proc/self/x.nc"])
 def test_system_paths_are_refused_and_untouched(capsys, target):
     before = os.lstat(target) if os.path.lexists(target) else None
