@@ -23,9 +23,13 @@ import sys
 import threading
 import time
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import TimeoutError as FutureTimeout
 
 #: period [s] of the watchdog that ends an orphaned worker
 WATCHDOG_PERIOD = 0.5
+
+#: period [s] at which the parent checks the ``--max-time`` budget while it waits for a job
+BUDGET_POLL = 0.25
 
 _PR_SET_PDEATHSIG = 1
 
@@ -72,15 +76,19 @@ def _start_worker(creator: int, start_method: str) -> None:
 
 
 def _kill_workers(pool: ProcessPoolExecutor) -> None:
-    pool.shutdown(wait=False, cancel_futures=True)
+    """Cancel the queued jobs and kill the running workers now (``shutdown`` alone waits for
+    them, and so would the interpreter at exit)."""
     kill = getattr(pool, "kill_workers", None)          # Python >= 3.14
     if kill is not None:
         kill()
+        pool.shutdown(wait=False, cancel_futures=True)
         return
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)      # forgets the processes: listed above
+    for process in processes:
         if process.is_alive():
             process.kill()
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
+    for process in processes:
         process.join(timeout=5)
 
 
@@ -89,7 +97,7 @@ def map_in_processes(func, jobs, workers: int, progress: bool = False, desc: str
     """``[func(job) for job in jobs]`` on ``workers`` processes, in order, with a progress bar
     when ``progress``. ``func`` must be a module-level function; an exception in a job is
     raised here, and stops the other workers; so does a spent ``--max-time`` budget (checked
-    as each result arrives)."""
+    every :data:`BUDGET_POLL` seconds while a job runs)."""
     from tqdm import tqdm
 
     from gearpump.budget import check_time
@@ -100,11 +108,18 @@ def map_in_processes(func, jobs, workers: int, progress: bool = False, desc: str
                                initializer=_start_worker,
                                initargs=(os.getpid(), context.get_start_method()))
     try:
+        futures = [pool.submit(func, job) for job in jobs]
         results = []
-        for result in tqdm(pool.map(func, jobs), total=len(jobs), disable=not progress,
-                           desc=desc, unit=unit, leave=False):
-            results.append(result)
-            check_time(desc or "a parallel map")
+        with tqdm(total=len(jobs), disable=not progress, desc=desc, unit=unit,
+                  leave=False) as bar:
+            for future in futures:
+                while True:
+                    try:
+                        results.append(future.result(timeout=BUDGET_POLL))
+                        break
+                    except FutureTimeout:
+                        check_time(desc or "a parallel map")
+                bar.update()
     except BaseException:
         _kill_workers(pool)
         raise

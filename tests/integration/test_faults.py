@@ -246,6 +246,7 @@ def alive(pid):
 TWO_CORES = "import os\nos.cpu_count = lambda: 2"
 
 
+@pytest.mark.parametrize("signum", [signal.SIGKILL, signal.SIGTERM])
 @pytest.mark.parametrize("argv", [
     # table building on a pool: 14 teeth at 0.4 deg = 64 frames
     ["lp", CH2, "--no-cache", "--set", 'kinematics.angular_step="0.4 deg"'],
@@ -253,15 +254,17 @@ TWO_CORES = "import os\nos.cpu_count = lambda: 2"
     ["validate", ROOT / "examples" / "ch3_table6.toml",
      ROOT / "examples" / "lp_tests_synthetic.csv"],
 ])
-def test_workers_die_with_a_killed_parent(tmp_path, argv):
+def test_workers_die_with_a_killed_parent(tmp_path, argv, signum):
+    """SIGKILL: the workers notice (kernel death signal, watchdog); SIGTERM: the parent stops
+    its pool on the way out."""
     proc = gearpump(tmp_path, *argv, pre=TWO_CORES)
     workers = []
     try:
         wait_for(lambda: children(proc.pid))
         time.sleep(0.5)
         workers = children(proc.pid)
-        os.kill(proc.pid, signal.SIGKILL)
-        proc.wait(timeout=10)
+        os.kill(proc.pid, signum)
+        assert proc.wait(timeout=10) in (-signal.SIGKILL, 128 + signal.SIGTERM)
         deadline = time.monotonic() + 5.0
         while any(alive(w) for w in workers) and time.monotonic() < deadline:
             time.sleep(0.05)
@@ -321,3 +324,57 @@ def test_no_writable_numba_cache_costs_one_warning_line(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr.count("\n") == 1 and "numba" in proc.stderr
     assert float(proc.stdout) == pytest.approx(850.0)
+
+
+# --- the pool helper and the CLI's mapping of environment errors --------------------------------
+
+def _job(x):
+    import time as _time
+
+    from gearpump.errors import ConvergenceError
+
+    if x == 0:
+        raise ConvergenceError("lp.newton_tolerance", "1e-30 Pa", "was not met")
+    _time.sleep(30)
+    return x
+
+
+def test_a_failing_job_stops_the_pool_and_its_refusal_arrives_intact():
+    from gearpump.errors import ConvergenceError
+    from gearpump.parallel import map_in_processes
+
+    start = time.monotonic()
+    with pytest.raises(ConvergenceError) as info:
+        map_in_processes(_job, [0, 1, 2, 3], workers=2)
+    assert time.monotonic() - start < 15            # the sleeping jobs were killed, not awaited
+    assert info.value.key == "lp.newton_tolerance" and info.value.value == "1e-30 Pa"
+    assert children(os.getpid()) == [] or all(not alive(c) for c in children(os.getpid()))
+
+
+def test_a_spent_time_budget_stops_the_pool():
+    from gearpump.budget import time_budget
+    from gearpump.errors import BudgetError
+    from gearpump.parallel import map_in_processes
+
+    start = time.monotonic()
+    with pytest.raises(BudgetError, match="max-time"), time_budget(1.0):
+        map_in_processes(_job, [1, 2, 3, 4], workers=2)     # each job would take 30 s
+    assert time.monotonic() - start < 15
+
+
+@pytest.mark.parametrize("exc, text", [
+    (OSError(28, "No space left on device", "/data/run.nc"),
+     "error: /data/run.nc: No space left on device"),
+    (PermissionError(13, "Permission denied", "/etc/tests.csv"),
+     "error: /etc/tests.csv: Permission denied"),
+    (MemoryError(), "error: memory:"),
+])
+def test_environment_errors_are_one_line_exit_2(capsys, monkeypatch, exc, text):
+    import gearpump.cli.check as check
+
+    def fail(args):
+        raise exc
+
+    monkeypatch.setattr(check, "run", fail)
+    code, out, err = run(capsys, "check", CH2)
+    assert code == 2 and err.startswith(text) and err.count("\n") == 1
