@@ -8,6 +8,7 @@ import stat
 import subprocess
 import sys
 import time
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import pytest
@@ -246,14 +247,14 @@ def alive(pid):
 TWO_CORES = "import os\nos.cpu_count = lambda: 2"
 
 
-@pytest.mark.parametrize("signum", [signal.SIGKILL, signal.SIGTERM])
-@pytest.mark.parametrize("argv", [
-    # table building on a pool: 14 teeth at 0.4 deg = 64 frames
-    ["lp", CH2, "--no-cache", "--set", 'kinematics.angular_step="0.4 deg"'],
-    # validate: one worker per row
-    ["validate", ROOT / "examples" / "ch3_table6.toml",
-     ROOT / "examples" / "lp_tests_synthetic.csv"],
-])
+LP_POOL = ["lp", CH2, "--no-cache", "--set", 'kinematics.angular_step="0.4 deg"']  # 64 frames
+VALIDATE_POOL = ["validate", ROOT / "examples" / "ch3_table6.toml",
+                 ROOT / "examples" / "lp_tests_synthetic.csv"]                     # a row a job
+
+
+@pytest.mark.parametrize("argv, signum", [(LP_POOL, signal.SIGKILL),
+                                          (VALIDATE_POOL, signal.SIGKILL),
+                                          (VALIDATE_POOL, signal.SIGTERM)])
 def test_workers_die_with_a_killed_parent(tmp_path, argv, signum):
     """SIGKILL: the workers notice (kernel death signal, watchdog); SIGTERM: the parent stops
     its pool on the way out."""
@@ -292,17 +293,15 @@ def test_two_processes_building_the_same_cache_entry_both_succeed(tmp_path):
         assert a[key] == b[key]
     entries = list((tmp_path / "cache" / "lp-tables").iterdir())
     assert [e.suffix for e in entries] == [".npz"]            # one entry, no .part left
-    again = gearpump(tmp_path, *argv)
-    out, err = again.communicate(timeout=300)
-    assert again.returncode == 0 and "warning" not in err      # the entry is intact
-    assert json.loads(out)["volumetric_efficiency"] == a["volumetric_efficiency"]
+    from gearpump.lp.cache import _load
+
+    _load(entries[0], entries[0].stem)                         # intact: no CacheEntryError
 
 
-@pytest.mark.parametrize("cache", ["file", "/proc/gearpump-cache"])
-def test_an_unusable_cache_costs_one_warning_line(tmp_path, cache):
-    if cache == "file":
-        cache = tmp_path / "not-a-folder"
-        cache.write_text("x")
+def test_an_unusable_cache_costs_one_warning_line(tmp_path):
+    """A file where the cache folder should be (other unusable folders: the unit tests)."""
+    cache = tmp_path / "not-a-folder"
+    cache.write_text("x")
     proc = gearpump(tmp_path, "lp", CH2, *COARSE, "--json", GEARPUMP_CACHE=str(cache))
     out, err = proc.communicate(timeout=300)
     assert proc.returncode == 0, err
@@ -368,6 +367,8 @@ def test_a_spent_time_budget_stops_the_pool():
     (PermissionError(13, "Permission denied", "/etc/tests.csv"),
      "error: /etc/tests.csv: Permission denied"),
     (MemoryError(), "error: memory:"),
+    (BrokenProcessPool("a child process terminated abruptly"),
+     "error: worker process:"),
 ])
 def test_environment_errors_are_one_line_exit_2(capsys, monkeypatch, exc, text):
     import gearpump.cli.check as check

@@ -17,6 +17,7 @@ import contextlib
 import os
 import signal
 import sys
+from concurrent.futures import BrokenExecutor
 
 from gearpump import __version__
 from gearpump.cli import bearing, check, demo, dynamics, fit_drag, geometry, loads, lp, modal, validate
@@ -122,6 +123,11 @@ def main(argv=None) -> int:
         if os.environ.get("GEARPUMP_DEBUG"):
             raise
         print(_os_error_line(exc), file=sys.stderr)
+        return 2
+    except BrokenExecutor:
+        print("error: worker process: a worker died during the run (killed by the system, "
+              "often for memory); rerun with a coarser kinematics.angular_step or fewer points",
+              file=sys.stderr)
         return 2
     except MemoryError:
         print("error: memory: the run needs more memory than is available; use a coarser "
