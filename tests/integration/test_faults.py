@@ -75,6 +75,16 @@ def test_system_paths_are_refused_and_untouched(capsys, target):
         assert stat.S_ISCHR(after.st_mode) and after.st_rdev == before.st_rdev
 
 
+def test_a_folder_that_takes_no_file_is_refused_before_computing(capsys, tmp_path,
+                                                                 monkeypatch):
+    """/proc passes the permission checks for root; the write probe finds it out before the
+    LP run starts (nothing computed, so no cache entry either)."""
+    monkeypatch.setenv("GEARPUMP_CACHE", str(tmp_path / "cache"))
+    code, out, err = run(capsys, "lp", CH2, *COARSE, "--out", "/proc/x.nc")
+    assert code == 2 and err.startswith('error: --out = "/proc/x.nc": cannot be written')
+    assert not (tmp_path / "cache").exists()
+
+
 @pytest.mark.parametrize("make, rule", [
     (lambda d: d / "folder", "is a directory"),
     (lambda d: os.mkfifo(d / "fifo.nc") or d / "fifo.nc", "not a regular file"),
