@@ -389,3 +389,17 @@ def test_environment_errors_are_one_line_exit_2(capsys, monkeypatch, exc, text):
     monkeypatch.setattr(check, "run", fail)
     code, out, err = run(capsys, "check", CH2)
     assert code == 2 and err.startswith(text) and err.count("\n") == 1
+
+
+def test_the_numba_cache_check_covers_every_cached_jit_module():
+    """jit_cache probes the __pycache__ of JIT_PACKAGES: every module compiled with
+    cache=True must live in one of them."""
+    import re
+
+    from gearpump.jit_cache import JIT_PACKAGES
+
+    package = ROOT / "src" / "gearpump"
+    decorator = re.compile(r"@(numba\.)?n?jit\([^)]*cache=True")
+    cached = {p.relative_to(package).parts[0] for p in package.rglob("*.py")
+              if decorator.search(p.read_text())}
+    assert cached and cached <= set(JIT_PACKAGES)
