@@ -399,7 +399,7 @@ def test_the_numba_cache_check_covers_every_cached_jit_module():
     from gearpump.jit_cache import JIT_PACKAGES
 
     package = ROOT / "src" / "gearpump"
-    decorator = re.compile(r"@(numba\.)?n?jit\([^)]*cache=True")
+    decorator = re.compile(r"^\s*@(numba\.)?n?jit\([^)]*cache=True", re.M)
     cached = {p.relative_to(package).parts[0] for p in package.rglob("*.py")
               if decorator.search(p.read_text())}
     assert cached and cached <= set(JIT_PACKAGES)
