@@ -52,16 +52,17 @@ def parts(folder):
 def renames_stay_in_tmp_path(monkeypatch, tmp_path):
     """Safety belt: in this process, no file outside tmp_path may be renamed onto. A regression
     in the target checks then fails the test instead of replacing /dev/null (as root)."""
-    real_replace = os.replace
+    def guard(real):
+        def guarded(src, dst, *args, **kwargs):
+            resolved = Path(os.path.realpath(dst))
+            assert resolved.is_relative_to(Path(os.path.realpath(tmp_path))) or \
+                resolved.is_relative_to(Path(os.path.realpath(os.environ.get(
+                    "GEARPUMP_CACHE", tmp_path)))), f"rename onto {dst} outside the test folder"
+            return real(src, dst, *args, **kwargs)
+        return guarded
 
-    def guarded(src, dst, *args, **kwargs):
-        resolved = Path(os.path.realpath(dst))
-        assert resolved.is_relative_to(Path(os.path.realpath(tmp_path))) or \
-            resolved.is_relative_to(Path(os.path.realpath(os.environ.get(
-                "GEARPUMP_CACHE", tmp_path)))), f"rename onto {dst} outside the test folder"
-        return real_replace(src, dst, *args, **kwargs)
-
-    monkeypatch.setattr(os, "replace", guarded)
+    monkeypatch.setattr(os, "replace", guard(os.replace))
+    monkeypatch.setattr(os, "rename", guard(os.rename))
 
 
 @pytest.mark.parametrize("target", ["/dev/null", "/dev/zero", "/proc/x.nc", "/proc/self/x.nc"])
