@@ -180,15 +180,20 @@ def test_dynamic_backlash_equals_the_backlash_of_the_tooth_thicknesses(ch2):
     assert j_bt == pytest.approx(g.backlash, rel=1e-6)  # spur: the normal backlash asked for
 
 
-@pytest.fixture(scope="module")
-def back_impact():
-    # 2 um backlash and a torque ripple on the driven gear larger than the mean drive torque:
-    # the teeth separate, cross the gap and hit the back flanks once per mesh period
-    pump, model = model_for("dynamics.mesh_damping_ratio=0.2", 'gears.backlash="2 um"')
+def _rippled(backlash):
+    """2000 rpm, 2 bar rise, and a torque ripple of 2 N m on the driven gear at the mesh
+    frequency, larger than the mean drive torque (1.0 N m): the teeth separate."""
+    pump, model = model_for("dynamics.mesh_damping_ratio=0.2", f'gears.backlash="{backlash}"')
     s = model.setup(2000 * RPM, 3.01325e5, trapped_law(pump))
     table = s.table.copy()
     table[:, 5] += 2.0 * np.cos(2 * math.pi * np.arange(len(table)) / len(table))
-    s = dataclasses.replace(s, table=table)
+    return model, dataclasses.replace(s, table=table)
+
+
+@pytest.fixture(scope="module")
+def back_impact():
+    # 2 um backlash: the teeth cross the gap and hit the back flanks once per mesh period
+    model, s = _rippled("2 um")
     mine = simulate_setups(model, [s])[0]
     q, v, fm, delta, _ = reference_response(s, model.params, n_periods=mine["periods"])
     return model, s, mine, postprocess(s, model.params, q, v, fm, delta)
@@ -205,6 +210,17 @@ def test_back_side_impacts_agree_with_the_reference_integrator(back_impact):
     np.testing.assert_allclose(mine["bearing_force_rms"], ref["bearing_force_rms"], rtol=0.01)
     np.testing.assert_allclose(mine["mesh_force"], ref["mesh_force"],
                                atol=0.02 * np.ptp(ref["mesh_force"]))
+
+
+def test_separation_depends_on_the_backlash(back_impact):
+    # the same excitation with five times the backlash: the wider gap is crossed less often,
+    # so back-flank contact shrinks and free flight grows
+    _, _, narrow, _ = back_impact
+    model, s = _rippled("10 um")
+    wide = simulate_setups(model, [s])[0]
+    assert wide["converged"]
+    assert 0 < wide["back_contact_fraction"] < 0.6 * narrow["back_contact_fraction"]
+    assert wide["contact_loss_fraction"] > 1.5 * narrow["contact_loss_fraction"]
 
 
 def test_back_side_force_pushes_the_flanks_apart(back_impact):
