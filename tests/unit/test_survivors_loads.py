@@ -202,3 +202,30 @@ def test_mirror_field_loads_match_the_closed_form_for_a_continuous_field(solutio
     f = loads["force"].mean(axis=0)
     for g, sense in ((0, 1.0), (1, -1.0)):
         np.testing.assert_allclose(f[g], unit * np.array([-0.15 * sense, 0.35]), rtol=0.02)
+
+
+# --- the Chapter 2 analytical loads on both gears ---------------------------------------------
+
+@pytest.mark.parametrize("teeth", [(14, 14), (13, 17)])
+def test_analytical_torques_on_each_gear_follow_the_sealing_contact(teeth):
+    # two-level field (no trapped overpressure): outlet pressure from the port edge on the tip
+    # circle to the oldest contact K (the seal), so each gear carries the classical torque
+    # T1 = -dP b (r_a1^2 - rho_1^2)/2, T2 = +dP b (r_a2^2 - rho_2^2)/2, rho_i = |K O_i| from the
+    # path of contact: rho_1^2 = r_b1^2 + s^2, rho_2^2 = r_b2^2 + (a sin(alpha_wt) - s)^2
+    from gearpump.loads.analytical import PressureZones, default_pressurizing_zone_angle, loads_at
+
+    text = [f"gears.teeth=[{teeth[0]}, {teeth[1]}]"]
+    if teeth[0] != teeth[1]:
+        text.append("gears.profile_shift=[0.1, 0.0]")
+    pump = load_pump_file("examples/ch2_table1.toml", text)
+    pair = gear_pair_from_input(pump.gears)
+    dp = 20e5
+    zones = PressureZones(dp, default_pressurizing_zone_angle(pair), pump.casing.outlet_port_angle)
+    (rb1, rb2), (ra1, ra2) = pair.base_radius, pair.tip_radius
+    length = pair.center_distance * math.sin(pair.operating_pressure_angle)
+    b = pair.facewidth
+    for theta in np.linspace(0.0, pair.mesh_angular_pitch, 13, endpoint=False):
+        s = pair.contact_distances(theta)[-1]
+        t1, t2 = loads_at(pair, zones, theta)[[2, 5]]
+        assert t1 == pytest.approx(-dp * b * (ra1 ** 2 - rb1 ** 2 - s ** 2) / 2, rel=1e-9)
+        assert t2 == pytest.approx(dp * b * (ra2 ** 2 - rb2 ** 2 - (length - s) ** 2) / 2, rel=1e-9)
