@@ -12,7 +12,9 @@ from pydantic import Field
 
 from gearpump.config.schema import _Count, _PlainNumber, _quantity, _Section, _within
 
-_Volume = Annotated[float, _quantity("m^3"), _within(0.0)]
+#: every [lp] number is bounded: a run states its budget before it starts, and a value the
+#: solver cannot honour (a tolerance below round-off) is refused here, not found out in a hang
+_Volume = Annotated[float, _quantity("m^3"), _within(0.0, 1.0, high_inclusive=True)]
 _Coefficient = Annotated[_PlainNumber, _within(0.0, 1.0, high_inclusive=True)]
 
 
@@ -50,36 +52,46 @@ class LPInput(_Section):
     line_volume: _Volume | None = Field(
         None, description="Delivery-line volume [m^3] (orifice delivery); default 10 x the "
                           "displacement per rev.")
-    line_diameter: Annotated[float, _quantity("m"), _within(0.0)] = Field(
-        0.008, description="Diameter of the delivery-line connection [m] (its orifice area).")
-    load_orifice_area: Annotated[float, _quantity("m^2"), _within(0.0)] | None = Field(
+    line_diameter: Annotated[float, _quantity("m"), _within(0.0, 1.0, high_inclusive=True)] = Field(
+        0.008, description="Diameter of the delivery-line connection [m] (its orifice area); "
+                           "(0, 1 m].")
+    load_orifice_area: Annotated[float, _quantity("m^2"),
+                                _within(0.0, 1.0, high_inclusive=True)] | None = Field(
         None, description="Load orifice area [m^2]; default: adjusted so that the mean line "
                           "pressure equals operating.outlet_pressure.")
     discharge_coefficients: DischargeCoefficients = Field(
         default_factory=DischargeCoefficients, description="C_d per connection type.")
-    transition_reynolds: Annotated[_PlainNumber, _within(0.0)] = Field(
+    transition_reynolds: Annotated[_PlainNumber, _within(1.0, 1e5, low_inclusive=True,
+                                                         high_inclusive=True)] = Field(
         700.0, description="Laminar-turbulent transition Reynolds number of the orifices [-] "
-                           "(700 = C_d x the critical flow number 1000 of LMS Amesim).")
+                           "(700 = C_d x the critical flow number 1000 of LMS Amesim); 1-1e5.")
     axial_slices: Annotated[_Count, _within(1, 64, low_inclusive=True, high_inclusive=True)] = Field(
         8, description="Axial slices of a helical pair, each with its own CVs [-]; 1-64 "
                        "(spur pairs use one).")
-    periodic_tolerance: Annotated[_PlainNumber, _within(0.0, 1e-2)] = Field(
+    periodic_tolerance: Annotated[_PlainNumber, _within(1e-10, 1e-2, low_inclusive=True,
+                                                        high_inclusive=True)] = Field(
         1e-6, description="Periodic steady state: largest change of any CV pressure over one "
-                          "mesh cycle, relative to the outlet-inlet pressure difference [-].")
+                          "mesh cycle, relative to the outlet-inlet pressure difference [-]; 1e-10 to 1e-2.")
     max_cycles: Annotated[_Count, _within(2, 100000, low_inclusive=True, high_inclusive=True)] = Field(
-        2000, description="Most mesh cycles to reach the periodic state [-].")
+        2000, description="Most mesh cycles to reach the periodic state [-]; 2-100000.")
     hydromechanical_efficiency: Annotated[_PlainNumber, _within(0.0, 1.0, high_inclusive=True)] = Field(
         1.0, description="Hydro-mechanical efficiency eta_HM for the mesh force (thesis Eqns "
                          "36-40) [-]; 1 neglects the drag torques (Eqn 40).")
-    micromotion_tolerance: Annotated[float, _quantity("m"), _within(0.0)] = Field(
+    micromotion_tolerance: Annotated[float, _quantity("m"),
+                                    _within(1e-10, 1e-4, low_inclusive=True, high_inclusive=True,
+                                            unit="m", display_unit="m")] = Field(
         2e-7, description="Coupled solution: RMS change of the gear-centre positions between "
-                          "two iterations [m].")
+                          "two iterations [m]; 1e-10 to 1e-4 m.")
     micromotion_iterations: Annotated[_Count, _within(1, 100, low_inclusive=True,
                                                       high_inclusive=True)] = Field(
         20, description="Most LP / loads / bearings iterations of the coupled solution, per "
                         "grid level [-].")
-    newton_tolerance: Annotated[float, _quantity("Pa"), _within(0.0)] = Field(
-        1e-3, description="Newton iterations stop when no pressure changes by more [Pa].")
+    newton_tolerance: Annotated[float, _quantity("Pa"),
+                               _within(1e-6, 100.0, low_inclusive=True, high_inclusive=True,
+                                       unit="Pa", display_unit="Pa")] = Field(
+        1e-3, description="Newton iterations stop when no pressure changes by more [Pa]; "
+                          "1e-6 to 100 Pa (below 1e-6 Pa a correction is round-off of a "
+                          "pressure of hundreds of bar, and the iterations could never stop).")
 
 
 __all__ = ["BearingsInput", "DischargeCoefficients", "LPInput"]

@@ -13,9 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 from shapely.geometry import Polygon
 
+from gearpump.budget import check_time
 from gearpump.config.grooves import rectangular_relief_groove_polygons
 from gearpump.config.schema import PumpInput
-from gearpump.errors import InputError
+from gearpump.errors import ConvergenceError, InputError
 from gearpump.fluid.properties import OilState, oil_state
 from gearpump.kinematics.analysis import with_minimum_backlash
 from gearpump.kinematics.closed_form import displacement_closed_form
@@ -29,6 +30,24 @@ from gearpump.studies.geometry import gear_pair_from_input
 
 #: default outlet-chamber and line volumes, in displacements per revolution [-]
 DEFAULT_VOLUME_RATIO = 10.0
+
+#: thin-film validity of the gap laws: a clearance at most this fraction of the length of
+#: the land it crosses (tip land for the radial gap, mid-height tooth thickness laterally) [-]
+MAX_GAP_RATIO = 0.2
+
+#: the promise of an LP result: mass balance error over the last cycle at most this [-]
+MASS_BALANCE_PROMISE = 1e-6
+
+#: the mean delivery-line pressure must match operating.outlet_pressure within this
+#: fraction of the outlet-inlet difference when the load orifice is sized for it [-]
+PRESSURE_MATCH = 0.01
+
+#: an eta_v above SUSPICIOUS_ETA with more than SUSPICIOUS_ETA_ABOVE [Pa] across the pump is
+#: not a result (REAL-PUMPS: drag flow adds a percent or two, at low pressure only)
+SUSPICIOUS_ETA, SUSPICIOUS_ETA_ABOVE = 1.05, 5e5
+
+#: Newton iterations per attempt on the first two cycles and later, and attempts per step
+NEWTON_START, NEWTON_LATER, NEWTON_ATTEMPTS = 200, 60, 2
 
 
 @dataclass(frozen=True)
@@ -106,6 +125,60 @@ def _initial_pressures(net: LPNetwork, tables: CycleTables, pump: PumpInput) -> 
 COARSE_STEP = math.radians(1.0)
 
 
+def _gap_lengths(pair) -> tuple[tuple[float, float], tuple[float, float]]:
+    """(tip land arc length, mid-height tooth thickness) of each gear [m]."""
+    lands, mids = [], []
+    for g in (0, 1):
+        ra, rf = pair.tip_radius[g], pair.root_radius[g]
+        lands.append(2 * ra * float(pair.half_thickness_angle(g, ra)))
+        r_mid = 0.5 * (ra + rf)
+        r_eval = max(r_mid, pair.base_radius[g] * 1.0000001)
+        mids.append(2 * r_mid * float(pair.half_thickness_angle(g, r_eval)))
+    return (lands[0], lands[1]), (mids[0], mids[1])
+
+
+def check_lp_inputs(pump: PumpInput, pair) -> None:
+    """Refuse inputs outside the LP model's validity (:class:`InputError`, key named).
+
+    The tip and lateral gaps are Couette-Poiseuille films (thesis Eqn 30): valid while the
+    clearance is small against the land it crosses (:data:`MAX_GAP_RATIO`). Beyond that the
+    'gap' is an open channel and the laws give nonsense (a 10 m lateral clearance gave a
+    negative volumetric efficiency, a 1e30 um radial one a division by zero).
+    """
+    lands, mids = _gap_lengths(pair)
+    for g in (0, 1):
+        h = pump.casing.radial_clearance[g]
+        limit = MAX_GAP_RATIO * lands[g]
+        if not h <= limit:
+            raise InputError("casing.radial_clearance", f"{h * 1e6:.6g} um",
+                             f"must be <= {limit * 1e6:.4g} um for gear {g + 1} (0.2 x its tip "
+                             f"land of {lands[g] * 1e3:.4g} mm: the LP tip-gap law is a thin "
+                             "film)")
+    h = pump.casing.lateral_clearance
+    limit = MAX_GAP_RATIO * min(mids)
+    if not h <= limit:
+        raise InputError("casing.lateral_clearance", f"{h * 1e6:.6g} um",
+                         f"must be <= {limit * 1e6:.4g} um (0.2 x the mid-height tooth "
+                         f"thickness of {min(mids) * 1e3:.4g} mm: the LP lateral-gap law is a "
+                         "thin film)")
+
+
+def lp_budget(pump: PumpInput, frames: int | None = None) -> dict:
+    """The most work an LP run of ``pump`` may do, known before it starts.
+
+    ``frames``: table frames per mesh cycle (default: from the angular step). A run that
+    reaches ``max_cycles`` without the periodic state is refused, so every run ends within
+    this budget (and within ``--max-time``, checked once per cycle and per table chunk).
+    """
+    pair_teeth = pump.gears.teeth
+    if frames is None:
+        frames = max(8, int(round(2 * math.pi / pair_teeth[0] / pump.kinematics.angular_step)))
+    cycles = pump.lp.max_cycles
+    newton = NEWTON_ATTEMPTS * (2 * NEWTON_START + (cycles - 2) * NEWTON_LATER) * frames
+    return {"table_frames": int(frames), "max_cycles": int(cycles),
+            "max_newton_iterations": int(newton)}
+
+
 def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None = None,
              use_cache: bool = True, initial: np.ndarray | None = None,
              sequencing: bool = True, initial_load: float | None = None,
@@ -129,6 +202,7 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
         lp_pre = 0.0
         initial_load = math.nan if initial_load is None else initial_load
     pair = gear_pair_from_input(pump.gears)
+    check_lp_inputs(pump, pair)
     op = pump.operating
     lp = pump.lp
     grooves = relief_groove_polygons(pump, pair)
@@ -196,13 +270,15 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
         bar = tqdm(total=lp.max_cycles, desc="LP cycles", unit="cycle", leave=False)
     scale = max(dp_nominal, 1e5)
     for cycles in range(1, lp.max_cycles + 1):
+        check_time(f"LP cycle {cycles} of at most {lp.max_cycles}")
         mass_start = (float(m1.sum()), float(m2.sum()))
         w, f, its = integrate_cycle(p, m1, m2, cycles > 1, net.volume, net.jump, law, oil.density,
                                net.orifice_a, net.orifice_b, ok, net.orifice_dpt, net.linear_a,
                                net.linear_b, net.linear_g, net.linear_q0, oil.pressure_viscosity,
                                oil.reference_pressure, p_boundary, net.node_block, net.node_local,
                                net.block_nodes, net.block_size, net.border_nodes, step, omega,
-                               lp.newton_tolerance, 200 if cycles <= 2 else 60, 0.2 * scale,
+                               lp.newton_tolerance,
+                               NEWTON_START if cycles <= 2 else NEWTON_LATER, 0.2 * scale,
                                p_record, flow_record)
         worst = max(worst, int(w))
         iterations += int(its)
@@ -233,16 +309,18 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
     if bar is not None:
         bar.close()
     if failures or not np.all(np.isfinite(p_record)):
-        raise InputError("operating", f"{op.speed * 30 / math.pi:.6g} rpm",
-                         "the LP solver did not converge at this operating point (Newton "
-                         "failed); check the clearances, the oil and the port angles")
+        raise ConvergenceError(
+            "kinematics.angular_step", f"{math.degrees(pump.kinematics.angular_step):.6g} deg",
+            f"the LP Newton iterations failed at {failures} of the {n} steps of cycle {cycles}"
+            " (or gave non-finite pressures); use a finer angular step, or check the "
+            "clearances, the oil and the port angles")
     # mass balance over the last cycle: boundary outflow + storage change = 0
     # (BDF2-consistent storage change: 3/2 dM(last) - 1/2 dM(one step earlier))
     storage = 1.5 * (float(m1.sum()) - mass_start[0]) - 0.5 * (float(m2.sum()) - mass_start[1])
     out_mass = flow_record.sum(axis=0) * step / omega
     throughput = float(out_mass[1])
     balance = abs(float(out_mass.sum()) + storage) / max(abs(throughput), 1e-30)
-    return LPSolution(network=net, tables=tables, oil=oil, pressures=p_record.copy(),
+    sol = LPSolution(network=net, tables=tables, oil=oil, pressures=p_record.copy(),
                       boundary_flow=flow_record.copy(), masses=(m1, m2), cycles=cycles,
                       converged=converged, periodic_change=change, newton_failures=failures,
                       max_newton=worst, newton_iterations=iterations, mass_balance_error=balance,
@@ -251,6 +329,71 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
                       speed=omega, displacement=disp, inlet_pressure=op.inlet_pressure,
                       outlet_pressure=op.outlet_pressure,
                       wall_time=time.perf_counter() - t_start, preprocessing_time=t_tables)
+    accept_solution(sol, pump, pressure_sized=orifice_mode and lp.load_orifice_area is None)
+    return sol
+
+
+def accept_solution(sol: LPSolution, pump: PumpInput, pressure_sized: bool) -> None:
+    """The promise of an LP result, or a :class:`ConvergenceError` naming what to change.
+
+    A solution is accepted only if it reached the periodic state, its mass balance error
+    over the last cycle is at most :data:`MASS_BALANCE_PROMISE`, every number is finite, every
+    pressure is a positive absolute pressure, the pump delivers (0 < eta_v) and, with a load
+    orifice sized for ``operating.outlet_pressure`` (``pressure_sized``), the line reaches
+    that pressure. A pump whose leakage at the asked pressure exceeds its displacement flow
+    cannot reach it: the sizing closes the load orifice, the delivery tends to zero and the
+    relative mass balance error grows without bound (the campaign's 'converged' results with
+    eta_v 1e-14 and 19 bar for 214 bar asked).
+    """
+    from gearpump.lp.postprocess import summarise
+
+    op, lp = pump.operating, pump.lp
+    dp_nominal = op.outlet_pressure - op.inlet_pressure
+    bar = 1e-5
+    if not sol.converged:
+        raise ConvergenceError(
+            "lp.max_cycles", lp.max_cycles,
+            f"the periodic state was not reached: the last cycle changed the pressures by "
+            f"{sol.periodic_change:.3g} (relative) > lp.periodic_tolerance = "
+            f"{lp.periodic_tolerance:.3g}; raise lp.max_cycles or lp.periodic_tolerance")
+    s = summarise(sol)
+    eta = s["volumetric_efficiency"]
+    line = s["mean_outlet_pressure_pa"]
+    scalars = [eta, line, s["peak_pressure_pa"], s["min_pressure_pa"],
+               s["outlet_pressure_ripple_pa"], sol.mass_balance_error]
+    if not all(math.isfinite(v) for v in scalars):
+        raise ConvergenceError(
+            "kinematics.angular_step", f"{math.degrees(pump.kinematics.angular_step):.6g} deg",
+            "the LP model gave non-finite numbers; use a finer angular step")
+    if pressure_sized and abs(line - op.outlet_pressure) > PRESSURE_MATCH * dp_nominal:
+        raise ConvergenceError(
+            "operating.outlet_pressure", f"{op.outlet_pressure * bar:.6g} bar",
+            f"the pump cannot reach it: the delivery line settles at {line * bar:.4g} bar with "
+            f"eta_v = {eta:.3g}, the leakage taking the whole displacement flow; lower the "
+            "pressure or the clearances, or raise the speed")
+    if not eta > 0.0:
+        raise ConvergenceError(
+            "operating.outlet_pressure", f"{op.outlet_pressure * bar:.6g} bar",
+            f"the pump does not deliver (eta_v = {eta:.3g}): the leakage at this pressure "
+            "exceeds the displacement flow; lower the pressure or the clearances, or raise "
+            "the speed")
+    if dp_nominal > SUSPICIOUS_ETA_ABOVE and eta > SUSPICIOUS_ETA:
+        raise ConvergenceError(
+            "kinematics.angular_step", f"{math.degrees(pump.kinematics.angular_step):.6g} deg",
+            f"eta_v = {eta:.4g} at {dp_nominal * bar:.3g} bar above the inlet: the shear drag "
+            "of thin gaps adds a few percent at most; use a finer angular step")
+    if sol.mass_balance_error > MASS_BALANCE_PROMISE:
+        raise ConvergenceError(
+            "lp.newton_tolerance", f"{lp.newton_tolerance:.3g} Pa",
+            f"the mass balance error over the last cycle is {sol.mass_balance_error:.3g} > "
+            f"{MASS_BALANCE_PROMISE:g}; lower lp.newton_tolerance or use a finer "
+            "kinematics.angular_step")
+    if not s["min_pressure_pa"] > 0.0:
+        raise ConvergenceError(
+            "operating.speed", f"{op.speed * 30 / math.pi:.6g} rpm",
+            f"a tooth space needs a negative absolute pressure ({s['min_pressure_pa'] * bar:.3g}"
+            " bar): the inlet cannot fill the spaces at this speed; lower the speed or raise "
+            "operating.inlet_pressure")
 
 
 def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True):
@@ -264,6 +407,7 @@ def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True):
     result.dataset.attrs["wall_time_s"] = time.perf_counter() - t0
     values = [v for v in result.to_dict().values() if isinstance(v, float)]
     if not all(math.isfinite(v) for v in values):
-        raise InputError("operating", f"{pump.operating.speed * 30 / math.pi:.6g} rpm",
-                         "the LP model gave a non-finite result at this operating point")
+        raise ConvergenceError(
+            "kinematics.angular_step", f"{math.degrees(pump.kinematics.angular_step):.6g} deg",
+            "the LP model gave a non-finite result; use a finer angular step")
     return result
