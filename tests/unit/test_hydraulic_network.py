@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from gearpump.numerics.hydraulic_network import density, integrate_cycle
+from gearpump.numerics.hydraulic_network import _lu_solve_inplace, density, integrate_cycle
 
 
 def _one_volume(n_steps, bulk=1.6e9, conductance=1e-13, volume=1e-6, omega=100.0, cycles=1):
@@ -35,7 +35,7 @@ def _one_volume(n_steps, bulk=1.6e9, conductance=1e-13, volume=1e-6, omega=100.0
         integrate_cycle(p, m1, m2, c > 0, vol, jump, law, 860.0, empty_i, empty_i, empty_f,
                         empty_f, la, lb, lg, lq, 0.0, p0, np.array([p_b]),
                         np.array([0]), np.array([0]), np.array([[0]]), np.array([1]),
-                        np.zeros(0, dtype=np.int64), step, omega, 1e-5, 50, 1e5, rec, flows)
+                        np.array([0]), np.zeros(0, dtype=np.int64), step, omega, 1e-5, 50, 1e5, rec, flows)
     rate = bulk * conductance / (volume * omega)     # d(p)/d(theta) = rate (p_b - p)
     return p[0], p_b - (p_b - p0) * math.exp(-rate * cycles), p_b - p0
 
@@ -61,3 +61,20 @@ def test_density_laws_and_floor():
     rho_f = density(2000.0, const)[0]
     assert density(1000.0, const)[0] == pytest.approx(0.5 * rho_f, rel=1e-12)
     assert density(0.0, const)[0] == pytest.approx(0.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("band", [1, 3, 11])
+def test_banded_elimination_matches_a_dense_solver(band):
+    """The band-limited Gaussian elimination (partial pivoting) against LAPACK, on a banded
+    matrix whose pivots must be swapped (weak diagonal)."""
+    rng = np.random.default_rng(band)
+    m = 40
+    a = rng.normal(size=(m, m))
+    i, j = np.indices((m, m))
+    a[np.abs(i - j) > band] = 0.0
+    a[i == j] *= 1e-3
+    rhs = rng.normal(size=(m, 3))
+    exact = np.linalg.solve(a, rhs)
+    work, x = a.copy(), rhs.copy()
+    _lu_solve_inplace(work, x, band, band)
+    assert np.max(np.abs(x - exact)) < 1e-9 * np.max(np.abs(exact))

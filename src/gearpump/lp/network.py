@@ -71,6 +71,7 @@ class LPNetwork:
     line_column: int
     block_nodes: np.ndarray
     block_size: np.ndarray
+    block_band: np.ndarray      # half-bandwidth of each block in its local order
     border_nodes: np.ndarray
     node_block: np.ndarray
     node_local: np.ndarray
@@ -307,21 +308,54 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
     lg = np.vstack([lg, lg[:1]])
     lq = np.vstack([lq, lq[:1]])
     lkind = np.vstack([lkind, lkind[:1]])
-    # block-arrow layout: the tooth-space CVs in one dense block, the chambers on the border
-    # (with axial links all slices form one block)
-    block_nodes = np.arange(n_cv).reshape(1, n_cv)
+    # block-arrow layout: the tooth-space CVs in one block, the chambers on the border (with
+    # axial links all slices form one block), the block in a bandwidth-reducing order
+    order, band = banded_order(n_cv, ((oa, ob), (la_, lb_)))
+    block_nodes = order.reshape(1, n_cv)
     block_size = np.full(1, n_cv)
+    block_band = np.full(1, band, dtype=np.int64)
     border = np.arange(n_cv, n_states)
     node_block = np.concatenate([np.zeros(n_cv, dtype=np.int64), np.full(len(border), -1)])
-    node_local = np.concatenate([np.arange(n_cv), np.arange(len(border))])
+    local = np.empty(n_cv, dtype=np.int64)
+    local[order] = np.arange(n_cv)
+    node_local = np.concatenate([local, np.arange(len(border))])
     return LPNetwork(n_slices=ns, cvs_per_slice=zc, z1=z1, z2=z2, n_states=n_states,
                      outlet_node=outlet, line_node=line, inlet_node=inlet, end_node=end,
                      volume=volume, jump=jump, orifice_a=oa, orifice_b=ob, orifice_k=ok,
                      orifice_dpt=odpt, orifice_kind=okind, linear_a=la_, linear_b=lb_,
                      linear_g=lg, linear_q0=lq, linear_kind=lkind, load_column=load_column,
                      line_column=line_column, block_nodes=block_nodes, block_size=block_size,
+                     block_band=block_band,
                      border_nodes=border, node_block=node_block, node_local=node_local,
                      slice_width=np.full(ns, b_l))
+
+
+def banded_order(n_nodes: int, branch_pairs) -> tuple[np.ndarray, int]:
+    """A reverse Cuthill-McKee order of nodes ``0..n_nodes-1`` joined by any branch of any
+    frame (``branch_pairs``: (a, b) index arrays; entries outside the range are ignored),
+    and the half-bandwidth of the Jacobian in that order.
+
+    The CV graph is two rings of tooth spaces per slice, joined in the mesh and along the
+    axis: in its natural numbering the elimination fills the whole matrix (cost m^3), in
+    this order it stays within a band a few rings wide.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+    rows, cols = [], []
+    for a, b in branch_pairs:
+        a, b = np.asarray(a).ravel(), np.asarray(b).ravel()
+        keep = (a >= 0) & (a < n_nodes) & (b >= 0) & (b < n_nodes)
+        rows.append(a[keep])
+        cols.append(b[keep])
+    r = np.concatenate(rows + cols + [np.arange(n_nodes)])
+    c = np.concatenate(cols + rows + [np.arange(n_nodes)])
+    graph = coo_matrix((np.ones(r.size), (r, c)), shape=(n_nodes, n_nodes)).tocsr()
+    order = np.asarray(reverse_cuthill_mckee(graph, symmetric_mode=True), dtype=np.int64)
+    position = np.empty(n_nodes, dtype=np.int64)
+    position[order] = np.arange(n_nodes)
+    band = int(np.max(np.abs(position[r] - position[c]))) if r.size else 0
+    return order, band
 
 
 def to_current_inverse(idx, zc, z1, z2):

@@ -152,20 +152,29 @@ def _branch_flows(i, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc_alp
 
 
 @njit(cache=True)
-def _lu_solve_inplace(a, rhs):
+def _lu_solve_inplace(a, rhs, lower, upper):
     """Solve a x = rhs (several columns) by Gaussian elimination with partial pivoting;
-    ``a`` and ``rhs`` are overwritten, the solution is left in ``rhs``."""
+    ``a`` and ``rhs`` are overwritten, the solution is left in ``rhs``.
+
+    ``a`` is banded: ``a[i, j] = 0`` for ``i - j > lower`` or ``j - i > upper`` (pass
+    ``m - 1`` for a dense matrix). With partial pivoting the multipliers stay within
+    ``lower`` rows and U within ``lower + upper`` columns of the diagonal (Golub & Van Loan,
+    *Matrix Computations*, §4.3.5), so the work is O(m lower (lower + upper)), not O(m^3).
+    """
     m = a.shape[0]
     ncol = rhs.shape[1]
+    reach = lower + upper
     for k in range(m):
+        rows_end = min(m, k + lower + 1)
+        cols_end = min(m, k + reach + 1)
         piv = k
         best = abs(a[k, k])
-        for u in range(k + 1, m):
+        for u in range(k + 1, rows_end):
             if abs(a[u, k]) > best:
                 best = abs(a[u, k])
                 piv = u
         if piv != k:
-            for c in range(m):
+            for c in range(k, cols_end):
                 tmp = a[k, c]
                 a[k, c] = a[piv, c]
                 a[piv, c] = tmp
@@ -174,25 +183,40 @@ def _lu_solve_inplace(a, rhs):
                 rhs[k, c] = rhs[piv, c]
                 rhs[piv, c] = tmp
         inv = 1.0 / a[k, k]
-        for u in range(k + 1, m):
+        for u in range(k + 1, rows_end):
             f = a[u, k] * inv
             if f != 0.0:
-                for c in range(k + 1, m):
+                for c in range(k + 1, cols_end):
                     a[u, c] -= f * a[k, c]
                 for c in range(ncol):
                     rhs[u, c] -= f * rhs[k, c]
     for k in range(m - 1, -1, -1):
         inv = 1.0 / a[k, k]
+        cols_end = min(m, k + reach + 1)
         for c in range(ncol):
             acc = rhs[k, c]
-            for u in range(k + 1, m):
+            for u in range(k + 1, cols_end):
                 acc -= a[k, u] * rhs[u, c]
             rhs[k, c] = acc * inv
 
 
 @njit(cache=True)
-def _solve_block_arrow(jb, cb, db, ee, r, block_nodes, block_size, border_nodes, dx):
-    """Solve J dx = r for the block-arrow J (Schur complement on the border)."""
+def _clear_blocks(jb, block_size, block_band):
+    """Zero what the assembly and the in-place banded factorisation of the blocks touch:
+    the diagonals from ``-band`` to ``+2 band`` (pivoting widens U to twice the band)."""
+    for blk in range(jb.shape[0]):
+        m = block_size[blk]
+        band = min(block_band[blk], m - 1)
+        for i in range(m):
+            for j in range(max(0, i - band), min(m, i + 2 * band + 1)):
+                jb[blk, i, j] = 0.0
+
+
+@njit(cache=True)
+def _solve_block_arrow(jb, cb, db, ee, r, block_nodes, block_size, block_band, border_nodes,
+                       dx):
+    """Solve J dx = r for the block-arrow J (Schur complement on the border); block ``blk``
+    is banded with half-bandwidth ``block_band[blk]`` in its local order."""
     nb = jb.shape[0]
     nbord = ee.shape[0]
     s = ee.copy()
@@ -203,13 +227,14 @@ def _solve_block_arrow(jb, cb, db, ee, r, block_nodes, block_size, border_nodes,
     zs = np.empty((nb, block_nodes.shape[1], nbord))
     for blk in range(nb):
         m = block_size[blk]
-        a = jb[blk, :m, :m].copy()
+        a = jb[blk, :m, :m]          # factorised in place: it is rebuilt every iteration
         rhs = np.empty((m, 1 + nbord))
         for u in range(m):
             rhs[u, 0] = r[block_nodes[blk, u]]
             for k in range(nbord):
                 rhs[u, 1 + k] = cb[blk, u, k]
-        _lu_solve_inplace(a, rhs)
+        band = min(block_band[blk], m - 1)
+        _lu_solve_inplace(a, rhs, band, band)
         sol = rhs
         for u in range(m):
             ys[blk, u] = sol[u, 0]
@@ -262,7 +287,7 @@ def _residual_norm(inew, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc
 @njit(cache=True)
 def integrate_cycle(p, m1, m2, started, volume, jump, law, rho_ref, oa, ob, ok, odpt, la, lb,
                     lg, lq, visc_alpha, p_ref, p_boundary, node_block, node_local, block_nodes,
-                    block_size, border_nodes, step, omega, newton_tol, max_newton,
+                    block_size, block_band, border_nodes, step, omega, newton_tol, max_newton,
                     max_change, p_record, flow_record):
     """Integrate one cycle of ``n = volume.shape[0]`` steps in place.
 
@@ -271,6 +296,8 @@ def integrate_cycle(p, m1, m2, started, volume, jump, law, rho_ref, oa, ob, ok, 
     volume : (n + 1, N) node volumes at frames 0..n; frame n is the next cycle's frame 0 in
         this cycle's numbering (the branch arrays likewise). The step from frame i to i+1
         uses row i+1 and the hand-over ``jump[i]``; the caller renumbers the nodes after.
+    block_nodes, block_size, block_band : nodes of each block in their local order, the
+        block sizes and the half-bandwidth of each block in that order (``size - 1``: dense).
     max_change : a Newton iteration changes no pressure by more than this or by more than
         the pressure itself [Pa] (damping).
     p_record : (n, N) pressures at each frame (output); flow_record : (n, Nb) net mass
@@ -338,7 +365,7 @@ def integrate_cycle(p, m1, m2, started, volume, jump, law, rho_ref, oa, ob, ok, 
                 total_iterations += 1
                 for q in range(n_total):
                     net[q] = 0.0
-                jb[:] = 0.0
+                _clear_blocks(jb, block_size, block_band)
                 cb[:] = 0.0
                 dbt[:] = 0.0
                 ee[:] = 0.0
@@ -360,7 +387,8 @@ def integrate_cycle(p, m1, m2, started, volume, jump, law, rho_ref, oa, ob, ok, 
                 for q in range(n_states):
                     norm0 += (r[q] * weight[q]) ** 2
                 norm0 = math.sqrt(norm0)
-                _solve_block_arrow(jb, cb, dbt, ee, r, block_nodes, block_size, border_nodes, dx)
+                _solve_block_arrow(jb, cb, dbt, ee, r, block_nodes, block_size, block_band,
+                                   border_nodes, dx)
                 big = 0.0
                 scale = 1.0
                 big_q = 0

@@ -276,7 +276,7 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
                                net.orifice_a, net.orifice_b, ok, net.orifice_dpt, net.linear_a,
                                net.linear_b, net.linear_g, net.linear_q0, oil.pressure_viscosity,
                                oil.reference_pressure, p_boundary, net.node_block, net.node_local,
-                               net.block_nodes, net.block_size, net.border_nodes, step, omega,
+                               net.block_nodes, net.block_size, net.block_band, net.border_nodes, step, omega,
                                lp.newton_tolerance,
                                NEWTON_START if cycles <= 2 else NEWTON_LATER, 0.2 * scale,
                                p_record, flow_record)
