@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 from gearpump.cli.common import (
     add_pump_arguments,
     checked_outputs_then_pump,
@@ -31,6 +33,12 @@ def run(args) -> int:
     from gearpump.studies.lp import run_lp
 
     pump = checked_outputs_then_pump(args, args.file)
+    if show_progress() and not args.json:
+        from gearpump.studies.lp import lp_budget
+
+        b = lp_budget(pump)
+        print(f"LP budget: at most {b['max_cycles']} mesh cycles of {b['table_frames']} "
+              f"frames, {b['max_newton_iterations']:.3g} Newton iterations", file=sys.stderr)
     if args.micromotion:
         from gearpump.studies.micromotion import run_micromotion
 

@@ -33,6 +33,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 from tqdm import tqdm
 
+from gearpump.budget import check_time
 from gearpump.geometry.gear_pair import GearPair
 from gearpump.kinematics.analysis import with_minimum_backlash
 from gearpump.kinematics.mesh_frame import build_templates
@@ -195,9 +196,12 @@ def _all_frames(tpl, arcs, grooves, n, step, progress, workers):
     if multiprocessing.parent_process() is not None:
         workers = 1          # already a worker of a sweep: the cores are taken
     if workers <= 1 or n < 60:
-        return [analyse_frame(tpl, t, arcs, grooves)
-                for t in tqdm(thetas, disable=not progress, desc="LP geometry", unit="frame",
-                              leave=False)]
+        frames = []
+        for i, t in enumerate(tqdm(thetas, disable=not progress, desc="LP geometry",
+                                   unit="frame", leave=False)):
+            check_time(f"LP table frame {i + 1} of {n}")
+            frames.append(analyse_frame(tpl, t, arcs, grooves))
+        return frames
     from concurrent.futures import ProcessPoolExecutor
 
     chunks = [thetas[k::workers * 4] for k in range(workers * 4)]
@@ -207,6 +211,7 @@ def _all_frames(tpl, arcs, grooves, n, step, progress, workers):
         for k, result in enumerate(tqdm(pool.map(_frames_chunk, jobs), total=len(jobs),
                                         disable=not progress, desc="LP geometry",
                                         unit="chunk", leave=False)):
+            check_time(f"LP table chunk {k + 1} of {len(jobs)}")
             for j, cells in enumerate(result):
                 out[k + j * workers * 4] = cells
     return out

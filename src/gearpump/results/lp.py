@@ -127,6 +127,9 @@ class LPResult:
         out["leakage_m3_s"] = {k[len("leakage_"):-len("_m3_s")]: a[k] for k in a
                                if k.startswith("leakage_") and k.endswith("_m3_s")}
         out["ripple_harmonics_pa"] = [float(v) for v in self.dataset["ripple_harmonic"].values]
+        budget = {k[len("budget_"):]: int(a[k]) for k in a if k.startswith("budget_")}
+        if budget:
+            out["budget"] = budget
         if a.get("micromotion"):
             for key in ("eccentricity_ratio", "min_film_thickness_m", "min_tip_clearance_m"):
                 out[key] = [float(v) for v in np.atleast_1d(a[key])]

@@ -46,6 +46,12 @@ PRESSURE_MATCH = 0.01
 #: not a result (REAL-PUMPS: drag flow adds a percent or two, at low pressure only)
 SUSPICIOUS_ETA, SUSPICIOUS_ETA_ABOVE = 1.05, 5e5
 
+#: the same with the load orifice fixed by the caller (a coupled micromotion iteration) [-]
+PRESSURE_MATCH_GIVEN_LOAD = 0.1
+
+#: below this eta_v a missed delivery pressure is the leakage taking the whole flow [-]
+NO_DELIVERY = 0.01
+
 #: Newton iterations per attempt on the first two cycles and later, and attempts per step
 NEWTON_START, NEWTON_LATER, NEWTON_ATTEMPTS = 200, 60, 2
 
@@ -198,8 +204,10 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
         initial = first.pressures[0].copy()
         initial_load = first.load_k
         lp_pre = first.preprocessing_time
+        keep_sizing = True      # the fine grid leaks differently: size on from the coarse load
     else:
         lp_pre = 0.0
+        keep_sizing = initial_load is None
         initial_load = math.nan if initial_load is None else initial_load
     pair = gear_pair_from_input(pump.gears)
     check_lp_inputs(pump, pair)
@@ -223,6 +231,7 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
     cd = lp.discharge_coefficients
     load_area = lp.load_orifice_area
     adjust_load = orifice_mode and load_area is None
+    sized_here = adjust_load and keep_sizing
     if load_area is None:
         load_area = q_th / (cd.load * math.sqrt(2 * max(dp_nominal, 1e3) / oil.density))
     shifts = (0,) if pair.helix_angle == 0.0 else tuple(
@@ -250,8 +259,8 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
     m2 = m1.copy()
     ok = net.orifice_k.copy()
     if adjust_load and math.isfinite(initial_load):
-        ok[:, net.load_column] = initial_load   # sized on the coarse grid; kept
-        adjust_load = False
+        ok[:, net.load_column] = initial_load   # sized on the coarse grid or by the caller
+        adjust_load = keep_sizing
     p_prev = None
     p_record = np.zeros((n, n_states))
     flow_record = np.zeros((n, 2))
@@ -329,20 +338,23 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
                       speed=omega, displacement=disp, inlet_pressure=op.inlet_pressure,
                       outlet_pressure=op.outlet_pressure,
                       wall_time=time.perf_counter() - t_start, preprocessing_time=t_tables)
-    accept_solution(sol, pump, pressure_sized=orifice_mode and lp.load_orifice_area is None)
+    accept_solution(sol, pump, pressure_match=(
+        (PRESSURE_MATCH if sized_here else PRESSURE_MATCH_GIVEN_LOAD)
+        if orifice_mode and lp.load_orifice_area is None else None))
     return sol
 
 
-def accept_solution(sol: LPSolution, pump: PumpInput, pressure_sized: bool) -> None:
+def accept_solution(sol: LPSolution, pump: PumpInput, pressure_match: float | None) -> None:
     """The promise of an LP result, or a :class:`ConvergenceError` naming what to change.
 
     A solution is accepted only if it reached the periodic state, its mass balance error
     over the last cycle is at most :data:`MASS_BALANCE_PROMISE`, every number is finite, every
     pressure is a positive absolute pressure, the pump delivers (0 < eta_v) and, with a load
-    orifice sized for ``operating.outlet_pressure`` (``pressure_sized``), the line reaches
-    that pressure. A pump whose leakage at the asked pressure exceeds its displacement flow
-    cannot reach it: the sizing closes the load orifice, the delivery tends to zero and the
-    relative mass balance error grows without bound (the campaign's 'converged' results with
+    orifice sized for ``operating.outlet_pressure``, the mean line pressure is that pressure
+    within ``pressure_match`` times the outlet-inlet difference (None: not checked). A pump
+    whose leakage at the asked pressure exceeds its displacement flow cannot reach it: the
+    sizing closes the load orifice, the delivery tends to zero and the relative mass balance
+    error grows without bound (the campaign's 'converged' results with
     eta_v 1e-14 and 19 bar for 214 bar asked).
     """
     from gearpump.lp.postprocess import summarise
@@ -365,12 +377,18 @@ def accept_solution(sol: LPSolution, pump: PumpInput, pressure_sized: bool) -> N
         raise ConvergenceError(
             "kinematics.angular_step", f"{math.degrees(pump.kinematics.angular_step):.6g} deg",
             "the LP model gave non-finite numbers; use a finer angular step")
-    if pressure_sized and abs(line - op.outlet_pressure) > PRESSURE_MATCH * dp_nominal:
+    if pressure_match is not None and abs(line - op.outlet_pressure) > pressure_match * dp_nominal:
+        if eta < NO_DELIVERY:
+            raise ConvergenceError(
+                "operating.outlet_pressure", f"{op.outlet_pressure * bar:.6g} bar",
+                f"the pump cannot reach it: the delivery line settles at {line * bar:.4g} bar "
+                f"with eta_v = {eta:.3g}, the leakage taking the whole displacement flow; lower "
+                "the pressure or the clearances, or raise the speed")
         raise ConvergenceError(
-            "operating.outlet_pressure", f"{op.outlet_pressure * bar:.6g} bar",
-            f"the pump cannot reach it: the delivery line settles at {line * bar:.4g} bar with "
-            f"eta_v = {eta:.3g}, the leakage taking the whole displacement flow; lower the "
-            "pressure or the clearances, or raise the speed")
+            "lp.max_cycles", lp.max_cycles,
+            f"the load orifice sizing did not settle: the delivery line is at {line * bar:.4g}"
+            f" bar, not the asked {op.outlet_pressure * bar:.6g} bar; raise lp.max_cycles or "
+            "give lp.load_orifice_area")
     if not eta > 0.0:
         raise ConvergenceError(
             "operating.outlet_pressure", f"{op.outlet_pressure * bar:.6g} bar",
@@ -405,6 +423,8 @@ def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True):
     sol = solve_lp(pump, progress=progress, use_cache=use_cache)
     result = LPResult.from_solution(sol, pump)
     result.dataset.attrs["wall_time_s"] = time.perf_counter() - t0
+    for name, value in lp_budget(pump, sol.tables.n_steps).items():
+        result.dataset.attrs[f"budget_{name}"] = value
     values = [v for v in result.to_dict().values() if isinstance(v, float)]
     if not all(math.isfinite(v) for v in values):
         raise ConvergenceError(
