@@ -169,6 +169,11 @@ def volume_jumps(area: np.ndarray, z1: int, threshold: float = 1e-3) -> np.ndarr
     return jump
 
 
+def cycle_frames(driving_teeth: int, angular_step: float) -> int:
+    """Frames per mesh cycle :math:`2\\pi/z_1` for the angular step [rad] (at least 8)."""
+    return max(8, int(round(2 * math.pi / driving_teeth / angular_step)))
+
+
 def tables_key(pair: GearPair, casing, angular_step: float, flank_points: int) -> str:
     """A hash of everything the tables depend on (for the on-disk cache)."""
     payload = {
@@ -229,7 +234,7 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
     zs = (z1, z2)
     big_z = z1 + z2
     pitch = 2 * math.pi / z1
-    n = max(8, int(round(pitch / angular_step)))
+    n = cycle_frames(z1, angular_step)
     step = pitch / n
     tpl = build_templates(pair, flank_points=flank_points)
     arcs = port_arcs(tpl, outlet_angle, inlet_angle)

@@ -24,7 +24,7 @@ from gearpump.kinematics.mesh_frame import build_templates
 from gearpump.kinematics.sweep import slice_shifts
 from gearpump.lp.cache import cached_cycle_tables
 from gearpump.lp.network import LPNetwork, NetworkInputs, build_network
-from gearpump.lp.tables import CycleTables, relabel_next_cycle
+from gearpump.lp.tables import CycleTables, cycle_frames, relabel_next_cycle
 from gearpump.numerics.hydraulic_network import integrate_cycle
 from gearpump.studies.geometry import gear_pair_from_input
 
@@ -176,9 +176,8 @@ def lp_budget(pump: PumpInput, frames: int | None = None) -> dict:
     reaches ``max_cycles`` without the periodic state is refused, so every run ends within
     this budget (and within ``--max-time``, checked once per cycle and per table chunk).
     """
-    pair_teeth = pump.gears.teeth
     if frames is None:
-        frames = max(8, int(round(2 * math.pi / pair_teeth[0] / pump.kinematics.angular_step)))
+        frames = cycle_frames(pump.gears.teeth[0], pump.kinematics.angular_step)
     cycles = pump.lp.max_cycles
     newton = NEWTON_ATTEMPTS * (2 * NEWTON_START + (cycles - 2) * NEWTON_LATER) * frames
     return {"table_frames": int(frames), "max_cycles": int(cycles),
@@ -197,7 +196,9 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
     """
     t_start = time.perf_counter()
     if (sequencing and initial is None and tables is None
-            and pump.kinematics.angular_step < 0.75 * COARSE_STEP):
+            and pump.kinematics.angular_step < 0.75 * COARSE_STEP
+            and cycle_frames(pump.gears.teeth[0], COARSE_STEP)
+            < cycle_frames(pump.gears.teeth[0], pump.kinematics.angular_step)):
         coarse = pump.model_copy(update={"kinematics": pump.kinematics.model_copy(
             update={"angular_step": COARSE_STEP})})
         first = solve_lp(coarse, progress=progress, use_cache=use_cache, sequencing=False)

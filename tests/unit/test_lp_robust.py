@@ -1,0 +1,179 @@
+"""LP model robustness (issue 9): a result keeps its promise, or the run is refused.
+
+One test per wrong-answer class of the reliability campaign (each once delivered as a
+result with exit status 0), the bounds of the [lp] numbers, the time budget, and the
+physics of the guards (the delivery falls monotonically as the clearance opens, and stays
+positive up to the thin-film bound). Runs use a 1 deg step on the Table 6 example pump.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from gearpump.budget import time_budget
+from gearpump.config import load_pump_file
+from gearpump.errors import BudgetError, ConvergenceError, InputError
+from gearpump.lp.network import banded_order
+from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.lp import (
+    MASS_BALANCE_PROMISE,
+    accept_solution,
+    check_lp_inputs,
+    lp_budget,
+    run_lp,
+    solve_lp,
+)
+
+EXAMPLE = "examples/ch3_table6.toml"
+COARSE = 'kinematics.angular_step="1 deg"'
+#: the campaign's "converged" class: leakage above the displacement flow at the asked pressure
+UNREACHABLE = ('casing.radial_clearance="60 um"', 'operating.outlet_pressure="215 bar"',
+               'operating.speed="600 rpm"')
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _private_cache(tmp_path_factory):
+    mp = pytest.MonkeyPatch()
+    mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache")))
+    yield
+    mp.undo()
+
+
+def pump_with(*overrides):
+    return load_pump_file(EXAMPLE, [COARSE, *overrides])
+
+
+_SOLUTIONS: dict = {}
+
+
+def reference_solution():
+    if "base" not in _SOLUTIONS:
+        _SOLUTIONS["base"] = solve_lp(pump_with())
+    return _SOLUTIONS["base"]
+
+
+def test_an_unreachable_delivery_pressure_is_refused_not_delivered():
+    """Was: converged, eta_v ~ 1e-14, 43 bar delivered for 215 bar asked, exit 0."""
+    with pytest.raises(ConvergenceError) as err:
+        run_lp(pump_with(*UNREACHABLE))
+    assert err.value.key == "operating.outlet_pressure"
+    assert "cannot reach" in err.value.rule and "bar" in err.value.rule
+
+
+def test_a_prescribed_pressure_the_pump_cannot_hold_is_refused():
+    """With the pressure imposed behind the line the same pump would run backwards."""
+    with pytest.raises(ConvergenceError) as err:
+        run_lp(pump_with(*UNREACHABLE, 'lp.delivery="pressure"'))
+    assert err.value.key == "operating.outlet_pressure"
+    assert "eta_v = -" in err.value.rule
+
+
+@pytest.mark.parametrize("key, value", [("casing.lateral_clearance", '"10 m"'),
+                                        ("casing.radial_clearance", '"1e30 um"'),
+                                        ("casing.radial_clearance", '["20 um", "200 um"]')])
+def test_clearances_beyond_the_thin_film_law_are_refused_by_key(key, value):
+    """Was: a negative eta_v (10 m) and a ZeroDivisionError (1e30 um)."""
+    pump = pump_with(f"{key}={value}")
+    with pytest.raises(InputError) as err:
+        check_lp_inputs(pump, gear_pair_from_input(pump.gears))
+    assert err.value.key == key
+    assert "thin film" in err.value.rule and "<=" in err.value.rule
+
+
+def test_delivery_falls_with_clearance_and_stays_positive_up_to_the_bound():
+    """Leakage grows as h^3: eta_v falls monotonically; near the bound it is small but a
+    sane result (0 < eta_v < 1, mass balance kept), never negative."""
+    etas = []
+    for h in ("20 um", "60 um", "120 um"):      # the bound is 126 um for this pump
+        d = run_lp(pump_with(f'casing.radial_clearance="{h}"')).to_dict()
+        assert d["converged"] and d["mass_balance_error"] <= MASS_BALANCE_PROMISE
+        assert abs(d["mean_outlet_pressure_pa"] - 29.01325e5) < 0.01 * 28e5
+        etas.append(d["volumetric_efficiency"])
+    assert 1.0 > etas[0] > etas[1] > etas[2] > 0.0
+    # laminar leakage ~ h^3 dominates at 120 um: the loss grows far faster than h
+    assert (1 - etas[2]) / (1 - etas[1]) > 2.0
+
+
+@pytest.mark.parametrize("setting, needle", [
+    ('lp.newton_tolerance="1e-30 Pa"', "lp.newton_tolerance"),
+    ('lp.newton_tolerance="1 kPa"', "lp.newton_tolerance"),
+    ("lp.periodic_tolerance=0", "lp.periodic_tolerance"),
+    ("lp.periodic_tolerance=1e-30", "lp.periodic_tolerance"),
+    ('lp.micromotion_tolerance="0 m"', "lp.micromotion_tolerance"),
+    ("lp.transition_reynolds=1e9", "lp.transition_reynolds"),
+    ('lp.outlet_volume="5 m^3"', "lp.outlet_volume"),
+    ('lp.line_diameter="3 m"', "lp.line_diameter"),
+    ("lp.max_cycles=1", "lp.max_cycles"),
+])
+def test_every_lp_number_is_bounded(setting, needle):
+    with pytest.raises(InputError) as err:
+        pump_with(setting)
+    assert err.value.key == needle
+    assert "must" in err.value.rule
+
+
+def test_too_few_cycles_is_a_refusal_naming_max_cycles():
+    with pytest.raises(ConvergenceError) as err:
+        run_lp(pump_with("lp.max_cycles=3"))
+    assert err.value.key == "lp.max_cycles" and err.value.value == 3
+    assert "periodic state was not reached" in err.value.rule
+
+
+def test_a_spent_time_budget_stops_the_run_with_a_refusal():
+    pump = pump_with()
+    with time_budget(0.01), pytest.raises(BudgetError) as err:
+        solve_lp(pump, use_cache=False)       # the table build checks it per frame
+    assert err.value.key == "--max-time"
+    assert "LP" in err.value.rule
+
+
+def test_the_budget_is_stated_before_the_run_and_reported():
+    pump = pump_with()
+    b = lp_budget(pump)
+    assert b["table_frames"] == 21 and b["max_cycles"] == pump.lp.max_cycles
+    assert b["max_newton_iterations"] >= b["max_cycles"] * b["table_frames"]
+    d = run_lp(pump).to_dict()
+    assert d["budget"] == b
+    assert d["cycles"] <= b["max_cycles"]
+
+
+@pytest.mark.parametrize("field, value, key", [
+    ("mass_balance_error", 3e-6, "lp.newton_tolerance"),     # the campaign's 3e-6 class
+    ("converged", False, "lp.max_cycles"),
+])
+def test_the_guard_refuses_a_broken_promise(field, value, key):
+    sol = dataclasses.replace(reference_solution(), **{field: value})
+    with pytest.raises(ConvergenceError) as err:
+        accept_solution(sol, pump_with(), pressure_match=0.01)
+    assert err.value.key == key
+
+
+def test_the_guard_refuses_negative_absolute_pressures_and_non_finite_numbers():
+    sol = reference_solution()
+    pressures = sol.pressures.copy()
+    pressures[3, 0] = -2e4
+    with pytest.raises(ConvergenceError) as err:
+        accept_solution(dataclasses.replace(sol, pressures=pressures), pump_with(), None)
+    assert err.value.key == "operating.speed" and "negative absolute" in err.value.rule
+    pressures[3, 0] = math.nan
+    with pytest.raises(ConvergenceError) as err:
+        accept_solution(dataclasses.replace(sol, pressures=pressures), pump_with(), None)
+    assert err.value.key == "kinematics.angular_step"
+
+
+def test_the_guard_accepts_the_reference_solution():
+    accept_solution(reference_solution(), pump_with(), pressure_match=0.01)
+
+
+def test_bandwidth_order_of_two_rings_is_narrow_and_a_permutation():
+    """Two rings of 30 and 40 nodes joined at one point: natural numbering has bandwidth
+    ~ the ring size (the wrap-around link), the order found keeps it a few nodes wide."""
+    a = np.concatenate([np.arange(30), 30 + np.arange(40), [0]])
+    b = np.concatenate([(np.arange(30) + 1) % 30, 30 + (np.arange(40) + 1) % 40, [30]])
+    order, band = banded_order(70, [(a, b)])
+    assert sorted(order.tolist()) == list(range(70))
+    assert band <= 4
