@@ -49,6 +49,27 @@ def test_lp_bad_input_is_one_line_and_exit_2(capsys):
     assert "lp.discharge_coefficients.port" in err and "1.5" in err
 
 
+@pytest.mark.parametrize("overrides, key", [
+    (['casing.radial_clearance="60 um"', 'operating.outlet_pressure="215 bar"',
+      'operating.speed="600 rpm"'], "operating.outlet_pressure"),
+    (['casing.radial_clearance="1e30 um"'], "casing.radial_clearance"),
+    (['casing.lateral_clearance="10 m"'], "casing.lateral_clearance"),
+    (['lp.newton_tolerance="1e-30 Pa"'], "lp.newton_tolerance"),
+])
+def test_lp_wrong_answers_are_one_line_refusals_and_write_nothing(capsys, tmp_path, overrides,
+                                                                  key):
+    """The campaign's exit-0 wrong answers and crashes: now exit 2, the key named."""
+    argv = ["lp", CH3, "--json", "--out", tmp_path / "lp.nc", "--set",
+            'kinematics.angular_step="1 deg"']
+    for item in overrides:
+        argv += ["--set", item]
+    code, out, err = run(capsys, *argv)
+    assert code == 2, err
+    assert err.strip().count("\n") == 0 and key in err
+    assert "Traceback" not in err and out == ""
+    assert not (tmp_path / "lp.nc").exists()
+
+
 def test_lp_refuses_an_unwritable_output_before_computing(capsys, tmp_path):
     code, out, err = run(capsys, "lp", CH3, "--out", tmp_path / "missing" / "x.nc")
     assert code == 2 and "does not exist" in err
