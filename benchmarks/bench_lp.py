@@ -11,7 +11,15 @@
    fine run. Both give eta_v from the load flow of the last cycle; they must agree within
    0.1 percentage point.
 
+3. With ``--cost``: the cost of a *cold* LP run (tables built, not read from the cache; numba
+   already compiled) against the teeth count and the angular step, on
+   ``examples/ch2_table1.toml`` (spur, 25 deg) with its teeth changed, and one helical pair
+   (z 14/40, beta 28 deg, radial clearances 142/8 um, lateral 8 um): the table printed in
+   docs/lp-model.md. Wall and CPU time of this process (table building uses all cores from
+   60 frames on; its workers' CPU time is not counted).
+
 Run:  python benchmarks/bench_lp.py [--repeats 3] [--step "0.1 deg"]
+      python benchmarks/bench_lp.py --cost
 Prints medians over the repeats (the machine is shared and noisy).
 """
 
@@ -131,12 +139,42 @@ def eta_from_record(sol, record):
     return float(q.mean()) / (sol.displacement * sol.speed / (2 * math.pi))
 
 
+HELICAL = ('gears.teeth=[14, 40]', 'gears.helix_angle="28 deg"',
+           'casing.radial_clearance=["142 um", "8 um"]', 'casing.lateral_clearance="8 um"')
+
+
+def cost_table(steps=("1 deg", "0.5 deg")):
+    """Cold LP runs (no table cache) against teeth count and angular step (see docstring)."""
+    pump_file = ROOT / "examples" / "ch2_table1.toml"
+    run_lp(load_pump_file(pump_file, ['kinematics.angular_step="2 deg"']), use_cache=False)
+    designs = [(f"spur {z}/{z}", (f"gears.teeth=[{z}, {z}]",)) for z in (14, 30, 60, 150)]
+    designs.append(("helical 14/40, 28 deg", HELICAL))
+    print("| design | step | frames | slices | cycles (fine) | tables [s] | wall [s] | CPU [s] "
+          "| eta_v |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for name, overrides in designs:
+        for step in steps:
+            pump = load_pump_file(pump_file, [*overrides, f'kinematics.angular_step="{step}"'])
+            t0, c0 = time.perf_counter(), time.process_time()
+            d = run_lp(pump, use_cache=False).to_dict()
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            print(f"| {name} | {step} | {d['budget']['table_frames']} | "
+                  f"{pump.lp.axial_slices if pump.gears.helix_angle else 1} | {d['cycles']} | "
+                  f"{d['preprocessing_time_s']:.1f} | {wall:.1f} | {cpu:.1f} | "
+                  f"{d['volumetric_efficiency']:.4f} |", flush=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--pump", default=str(ROOT / "examples" / "ch3_table6.toml"))
     parser.add_argument("--step", default="0.1 deg")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--cost", action="store_true",
+                        help="cold-run cost against teeth count and angular step")
     args = parser.parse_args()
+    if args.cost:
+        cost_table()
+        return
     pump = load_pump_file(args.pump, [f'kinematics.angular_step="{args.step}"'])
     pair = gear_pair_from_input(pump.gears)
     t0 = time.perf_counter()
