@@ -177,3 +177,10 @@ def test_bandwidth_order_of_two_rings_is_narrow_and_a_permutation():
     order, band = banded_order(70, [(a, b)])
     assert sorted(order.tolist()) == list(range(70))
     assert band <= 4
+
+
+def test_the_fine_grid_keeps_sizing_the_load_to_the_asked_pressure():
+    """Grid sequencing: the fine grid leaks differently from the 1 deg start, so the load
+    orifice is sized on; the line then sits at the asked pressure (0.1 % of the rise)."""
+    d = run_lp(pump_with('kinematics.angular_step="0.5 deg"')).to_dict()
+    assert abs(d["mean_outlet_pressure_pa"] - 29.01325e5) < 1e-3 * 28e5
