@@ -5,7 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from gearpump.numerics.hydraulic_network import _lu_solve_inplace, density, integrate_cycle
+from gearpump.numerics.hydraulic_network import (
+    _clear_blocks,
+    _lu_solve_inplace,
+    _solve_block_arrow,
+    density,
+    integrate_cycle,
+)
 
 
 def _one_volume(n_steps, bulk=1.6e9, conductance=1e-13, volume=1e-6, omega=100.0, cycles=1):
@@ -78,3 +84,25 @@ def test_banded_elimination_matches_a_dense_solver(band):
     work, x = a.copy(), rhs.copy()
     _lu_solve_inplace(work, x, band, band)
     assert np.max(np.abs(x - exact)) < 1e-9 * np.max(np.abs(exact))
+
+
+def test_a_block_factorised_in_place_is_cleared_whole_for_the_next_iteration():
+    """The block is factorised where it is assembled; pivoting spreads U to twice the band,
+    and the next assembly must start from zeros there (stale fill would give Newton a wrong
+    Jacobian: it still converges, slowly, so only this check sees it)."""
+    rng = np.random.default_rng(7)
+    m, band = 30, 3
+    a = rng.normal(size=(m, m))
+    i, j = np.indices((m, m))
+    a[np.abs(i - j) > band] = 0.0
+    a[i == j] *= 1e-3
+    jb = a[None, :, :].copy()
+    r = rng.normal(size=m)
+    dx = np.zeros(m)
+    _solve_block_arrow(jb, np.zeros((1, m, 0)), np.zeros((1, 0, m)), np.zeros((0, 0)), r,
+                       np.arange(m)[None, :], np.array([m]), np.array([band]),
+                       np.zeros(0, dtype=np.int64), dx)
+    assert np.allclose(dx, np.linalg.solve(a, r), rtol=1e-9, atol=1e-12)
+    assert np.any(jb[0][(j - i > band)] != 0.0)      # the fill is really there
+    _clear_blocks(jb, np.array([m]), np.array([band]))
+    assert not np.any(jb)

@@ -123,12 +123,16 @@ def test_too_few_cycles_is_a_refusal_naming_max_cycles():
     assert "periodic state was not reached" in err.value.rule
 
 
-def test_a_spent_time_budget_stops_the_run_with_a_refusal():
+def test_a_spent_time_budget_stops_the_table_build_and_the_cycles():
     pump = pump_with()
-    with time_budget(0.01), pytest.raises(BudgetError) as err:
+    with time_budget(0.0), pytest.raises(BudgetError) as err:
         solve_lp(pump, use_cache=False)       # the table build checks it per frame
     assert err.value.key == "--max-time"
-    assert "LP" in err.value.rule
+    assert "LP table frame 1 of 21" in err.value.rule
+    tables = reference_solution().tables
+    with time_budget(0.0), pytest.raises(BudgetError) as err:
+        solve_lp(pump, tables=tables)         # tables given: the cycles check it
+    assert "LP cycle 1 of at most 2000" in err.value.rule
 
 
 def test_the_budget_is_stated_before_the_run_and_reported():
@@ -181,6 +185,7 @@ def test_bandwidth_order_of_two_rings_is_narrow_and_a_permutation():
 
 def test_the_fine_grid_keeps_sizing_the_load_to_the_asked_pressure():
     """Grid sequencing: the fine grid leaks differently from the 1 deg start, so the load
-    orifice is sized on; the line then sits at the asked pressure (0.1 % of the rise)."""
+    orifice is sized on; the line then sits at the asked pressure (measured 2e-5 of the
+    rise; with the coarse load kept, 6.6e-4 here and 5.6e-2 on the Table 1 pump)."""
     d = run_lp(pump_with('kinematics.angular_step="0.5 deg"')).to_dict()
-    assert abs(d["mean_outlet_pressure_pa"] - 29.01325e5) < 1e-3 * 28e5
+    assert abs(d["mean_outlet_pressure_pa"] - 29.01325e5) < 2e-4 * 28e5
