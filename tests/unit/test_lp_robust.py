@@ -189,3 +189,18 @@ def test_the_fine_grid_keeps_sizing_the_load_to_the_asked_pressure():
     rise; with the coarse load kept, 6.6e-4 here and 5.6e-2 on the Table 1 pump)."""
     d = run_lp(pump_with('kinematics.angular_step="0.5 deg"')).to_dict()
     assert abs(d["mean_outlet_pressure_pa"] - 29.01325e5) < 2e-4 * 28e5
+
+
+def test_every_jacobian_entry_of_the_pump_lies_in_the_stated_band():
+    """The banded elimination is exact only if no branch joins two CVs further apart than
+    the stated half-bandwidth in the block's order (outside it a wrong Jacobian would only
+    slow Newton down, the residual being exact, so the results alone cannot show it)."""
+    net = reference_solution().network
+    n_cv = net.n_slices * net.cvs_per_slice
+    assert sorted(net.block_nodes[0].tolist()) == list(range(n_cv))
+    assert np.array_equal(net.node_local[net.block_nodes[0]], np.arange(n_cv))
+    band = int(net.block_band[0])
+    assert band < n_cv // 3                     # the natural numbering needs ~ z1 + z2
+    for a, b in ((net.orifice_a, net.orifice_b), (net.linear_a, net.linear_b)):
+        cv = (a >= 0) & (a < n_cv) & (b >= 0) & (b < n_cv)
+        assert np.all(np.abs(net.node_local[a[cv]] - net.node_local[b[cv]]) <= band)
