@@ -81,7 +81,17 @@ def test_clearances_beyond_the_thin_film_law_are_refused_by_key(key, value):
     with pytest.raises(InputError) as err:
         check_lp_inputs(pump, gear_pair_from_input(pump.gears))
     assert err.value.key == key
-    assert "thin film" in err.value.rule and "<=" in err.value.rule
+    assert "thin film" in err.value.rule and "must lie in (0, " in err.value.rule
+
+
+def test_a_non_positive_clearance_that_bypassed_the_schema_is_refused():
+    """``validate`` builds pumps from CSV rows; the LP checks the sign itself."""
+    pump = pump_with()
+    bad = pump.model_copy(update={"casing": pump.casing.model_copy(
+        update={"lateral_clearance": -1e-5})})
+    with pytest.raises(InputError) as err:
+        check_lp_inputs(bad, gear_pair_from_input(pump.gears))
+    assert err.value.key == "casing.lateral_clearance" and "-10 um" in err.value.one_line()
 
 
 def test_delivery_falls_with_clearance_and_stays_positive_up_to_the_bound():

@@ -147,7 +147,8 @@ def check_lp_inputs(pump: PumpInput, pair) -> None:
     """Refuse inputs outside the LP model's validity (:class:`InputError`, key named).
 
     The tip and lateral gaps are Couette-Poiseuille films (thesis Eqn 30): valid while the
-    clearance is small against the land it crosses (:data:`MAX_GAP_RATIO`). Beyond that the
+    clearance is small against the land it crosses (:data:`MAX_GAP_RATIO`), and positive
+    (checked here too: callers such as ``validate`` build pumps from CSV rows). Beyond that the
     'gap' is an open channel and the laws give nonsense (a 10 m lateral clearance gave a
     negative volumetric efficiency, a 1e30 um radial one a division by zero).
     """
@@ -155,16 +156,16 @@ def check_lp_inputs(pump: PumpInput, pair) -> None:
     for g in (0, 1):
         h = pump.casing.radial_clearance[g]
         limit = MAX_GAP_RATIO * lands[g]
-        if not h <= limit:
+        if not 0.0 < h <= limit:
             raise InputError("casing.radial_clearance", f"{h * 1e6:.6g} um",
-                             f"must be <= {limit * 1e6:.4g} um for gear {g + 1} (0.2 x its tip "
+                             f"must lie in (0, {limit * 1e6:.4g}] um for gear {g + 1} (0.2 x its tip "
                              f"land of {lands[g] * 1e3:.4g} mm: the LP tip-gap law is a thin "
                              "film)")
     h = pump.casing.lateral_clearance
     limit = MAX_GAP_RATIO * min(mids)
-    if not h <= limit:
+    if not 0.0 < h <= limit:
         raise InputError("casing.lateral_clearance", f"{h * 1e6:.6g} um",
-                         f"must be <= {limit * 1e6:.4g} um (0.2 x the mid-height tooth "
+                         f"must lie in (0, {limit * 1e6:.4g}] um (0.2 x the mid-height tooth "
                          f"thickness of {min(mids) * 1e3:.4g} mm: the LP lateral-gap law is a "
                          "thin film)")
 
