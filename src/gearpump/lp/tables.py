@@ -33,6 +33,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 from tqdm import tqdm
 
+from gearpump.budget import check_time
 from gearpump.geometry.gear_pair import GearPair
 from gearpump.kinematics.analysis import with_minimum_backlash
 from gearpump.kinematics.mesh_frame import build_templates
@@ -170,6 +171,11 @@ def volume_jumps(area: np.ndarray, z1: int, threshold: float = 1e-3) -> np.ndarr
     return jump
 
 
+def cycle_frames(driving_teeth: int, angular_step: float) -> int:
+    """Frames per mesh cycle :math:`2\\pi/z_1` for the angular step [rad] (at least 8)."""
+    return max(8, int(round(2 * math.pi / driving_teeth / angular_step)))
+
+
 def tables_key(pair: GearPair, casing, angular_step: float, flank_points: int) -> str:
     """A hash of everything the tables depend on (for the on-disk cache)."""
     payload = {
@@ -198,9 +204,12 @@ def _all_frames(tpl, arcs, grooves, n, step, progress, workers):
     if in_worker():
         workers = 1          # already a worker of a sweep: the cores are taken
     if workers <= 1 or n < 60:
-        return [analyse_frame(tpl, t, arcs, grooves)
-                for t in tqdm(thetas, disable=not progress, desc="LP geometry", unit="frame",
-                              leave=False)]
+        frames = []
+        for i, t in enumerate(tqdm(thetas, disable=not progress, desc="LP geometry",
+                                   unit="frame", leave=False)):
+            check_time(f"LP table frame {i + 1} of {n}")
+            frames.append(analyse_frame(tpl, t, arcs, grooves))
+        return frames
     chunks = [thetas[k::workers * 4] for k in range(workers * 4)]
     out = [None] * n
     jobs = [(tpl, arcs, grooves, c) for c in chunks]
@@ -224,7 +233,7 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
     zs = (z1, z2)
     big_z = z1 + z2
     pitch = 2 * math.pi / z1
-    n = max(8, int(round(pitch / angular_step)))
+    n = cycle_frames(z1, angular_step)
     step = pitch / n
     check_double_contact_resolved(pair, step, angular_step)
     tpl = build_templates(pair, flank_points=flank_points)
