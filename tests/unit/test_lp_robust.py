@@ -72,12 +72,27 @@ def test_a_prescribed_pressure_the_pump_cannot_hold_is_refused():
     assert "eta_v = -" in err.value.rule
 
 
-@pytest.mark.parametrize("key, value", [("casing.lateral_clearance", '"10 m"'),
-                                        ("casing.radial_clearance", '"1e30 um"'),
-                                        ("casing.radial_clearance", '["20 um", "200 um"]')])
-def test_clearances_beyond_the_thin_film_law_are_refused_by_key(key, value):
-    """Was: a negative eta_v (10 m) and a ZeroDivisionError (1e30 um)."""
-    pump = pump_with(f"{key}={value}")
+@pytest.mark.parametrize("key, value, si", [("casing.lateral_clearance", '"10 m"', 10.0),
+                                            ("casing.radial_clearance", '"1e30 um"', (1e24, 1e24))])
+def test_absurd_clearances_are_refused_by_the_schema_and_by_the_lp(key, value, si):
+    """Was: a negative eta_v (10 m) and a ZeroDivisionError (1e30 um). The pump file refuses
+    them (relative to the module); a pump built around the schema meets the LP's own check."""
+    with pytest.raises(InputError) as err:
+        pump_with(f"{key}={value}")
+    assert err.value.key.startswith(key) and "x the normal module" in err.value.rule
+    pump = pump_with()
+    bad = pump.model_copy(update={"casing": pump.casing.model_copy(
+        update={key.split(".")[1]: si})})
+    with pytest.raises(InputError) as err:
+        check_lp_inputs(bad, gear_pair_from_input(pump.gears))
+    assert err.value.key == key
+    assert "thin film" in err.value.rule and "must lie in (0, " in err.value.rule
+
+
+def test_clearances_beyond_the_thin_film_law_are_refused_by_key():
+    """Within the pump file's rule (half a module) but beyond the LP's thin-film law."""
+    key = "casing.radial_clearance"
+    pump = pump_with(f'{key}=["20 um", "200 um"]')
     with pytest.raises(InputError) as err:
         check_lp_inputs(pump, gear_pair_from_input(pump.gears))
     assert err.value.key == key

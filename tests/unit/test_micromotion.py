@@ -108,7 +108,7 @@ def test_low_pressure_low_speed_points_converge(cache, rpm):
 
 def test_a_coupling_that_cannot_converge_is_refused(cache):
     pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"', "lp.micromotion_iterations=1",
-                                    'lp.micromotion_tolerance="1e-12 m"'])
+                                    'lp.micromotion_tolerance="1e-10 m"'])
     with pytest.raises(ConvergenceError) as info:
         run_micromotion(pump)
     assert info.value.key == "lp.micromotion_iterations"

@@ -358,7 +358,7 @@ RULES = [
     ("oil.density", "0 kg/m^3", "oil.density", "must lie in [500 kg/m^3, 2500 kg/m^3]"),
     ("oil.viscosity", "-1 Pa*s", "oil.viscosity", "must lie in [0.1 mPa*s, 100000 mPa*s]"),
     ("oil.viscosity", "46 cSt", "oil.viscosity", "kinematic viscosity"),
-    ("oil.bulk_modulus", "0 GPa", "oil.bulk_modulus", "must lie in [0.01 GPa, 10 GPa]"),
+    ("oil.bulk_modulus", "0 GPa", "oil.bulk_modulus", "must lie in [0.01 GPa, 10000 GPa]"),
     ("oil.vapour_pressure", "-1 Pa", "oil.vapour_pressure", "must lie in [0 bar, 1 bar]"),
     ("operating.speed", "0 rpm", "operating.speed", "must lie in [1 rpm, 30000 rpm]"),
     ("operating.speed", "50 Hz", "operating.speed", "rpm"),

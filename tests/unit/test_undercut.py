@@ -268,7 +268,11 @@ CH3 = Path(__file__).resolve().parents[2] / "examples" / "ch3_table6.toml"
 Z12 = ["--set", "gears.teeth=[12,12]", "--set", "gears.profile_shift=[0.0,0.0]",
        "--set", 'kinematics.angular_step="1 deg"']
 MICRO = ["--set", 'gears.normal_module="1 um"', "--set", 'gears.facewidth="7.4973 um"',
-         "--set", 'gears.backlash="0.03 um"']
+         "--set", 'gears.backlash="0.03 um"',
+         # clearances and grooves scale with the gears (the pump file's relative rules)
+         "--set", 'casing.radial_clearance="0.02 um"', "--set", 'casing.lateral_clearance="0.01 um"',
+         "--set", 'casing.relief_grooves.bridge_width="2.7 nm"',
+         "--set", 'casing.relief_grooves.depth="1 nm"']
 
 
 def run_cli(capsys, *argv):

@@ -430,10 +430,11 @@ class OilInput(_Section):
                                  unit="Pa*s", display_unit="mPa*s")] | None = Field(
         None, description="Dynamic viscosity mu [Pa s]; in [0.1, 1e5] mPa s (constant model).")
     bulk_modulus: Annotated[float, _quantity("Pa"),
-                            _within(1e7, 1e10, low_inclusive=True, high_inclusive=True,
+                            _within(1e7, 1e13, low_inclusive=True, high_inclusive=True,
                                     unit="Pa", display_unit="GPa")] | None = Field(
-        None, description="Bulk modulus K [Pa]; in [0.01, 10] GPa (constant model; mineral oils "
-                          "1.2-2 GPa, heavily aerated oil down to about 0.1 GPa).")
+        None, description="Bulk modulus K [Pa]; in [0.01, 10000] GPa (constant model; mineral "
+                          "oils 1.2-2 GPa, heavily aerated oil down to about 0.1 GPa; values far "
+                          "above 10 GPa stand for the incompressible limit).")
     pressure_viscosity: Annotated[float, _quantity("1/Pa"),
                                   _within(0.0, 1e-7, low_inclusive=True, high_inclusive=True,
                                           unit="1/Pa", display_unit="1/GPa")] | None = Field(
