@@ -13,11 +13,6 @@ ROOT = Path(__file__).resolve().parents[2]
 CH3 = ROOT / "examples" / "ch3_table6.toml"
 
 
-@pytest.fixture(autouse=True)
-def _private_cache(tmp_path, monkeypatch):
-    monkeypatch.setenv("GEARPUMP_CACHE", str(tmp_path / "cache"))
-
-
 def run(capsys, *argv):
     code = main([str(a) for a in argv])
     out, err = capsys.readouterr()

@@ -22,14 +22,6 @@ HELICAL = ['kinematics.angular_step="1 deg"', 'gears.helix_angle="15 deg"', "lp.
 
 
 @pytest.fixture(scope="module")
-def cache(tmp_path_factory):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache_h")))
-    yield
-    mp.undo()
-
-
-@pytest.fixture(scope="module")
 def helical(cache):
     pump = load_pump_file(EXAMPLE, HELICAL)
     return solve_lp(pump), gear_pair_from_input(pump.gears)

@@ -25,14 +25,6 @@ EXAMPLE = "examples/ch3_table6.toml"
 COARSE = 'kinematics.angular_step="1 deg"'
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _private_cache(tmp_path_factory):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache")))
-    yield
-    mp.undo()
-
-
 _RUNS: dict = {}
 
 

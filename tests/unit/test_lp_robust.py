@@ -35,14 +35,6 @@ UNREACHABLE = ('casing.radial_clearance="60 um"', 'operating.outlet_pressure="21
                'operating.speed="600 rpm"')
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _private_cache(tmp_path_factory):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache")))
-    yield
-    mp.undo()
-
-
 def pump_with(*overrides):
     return load_pump_file(EXAMPLE, [COARSE, *overrides])
 

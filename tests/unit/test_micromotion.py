@@ -17,14 +17,6 @@ EXAMPLE = "examples/ch3_table6.toml"
 
 
 @pytest.fixture(scope="module")
-def cache(tmp_path_factory):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache")))
-    yield
-    mp.undo()
-
-
-@pytest.fixture(scope="module")
 def coupled(cache):
     pump = load_pump_file(EXAMPLE, ['kinematics.angular_step="1 deg"'])
     return pump, run_micromotion(pump)

@@ -33,14 +33,6 @@ NODES, WEIGHTS = np.polynomial.legendre.leggauss(8)
 
 
 @pytest.fixture(scope="module")
-def cache(tmp_path_factory):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("GEARPUMP_CACHE", str(tmp_path_factory.mktemp("cache")))
-    yield
-    mp.undo()
-
-
-@pytest.fixture(scope="module")
 def solution(cache):
     pump = load_pump_file(EXAMPLE, [STEP])
     sol = solve_lp(pump)
