@@ -1,0 +1,114 @@
+"""Developer run of the CLI fuzz campaign (issue 9, item 1): many more draws than CI.
+
+Draws command lines with the strategies of ``tests/fuzz/strategies.py``, runs each one
+in-process with ``--max-time`` and classifies how it ended (``tests/fuzz/harness.py``):
+ok-result, refusal, internal error, wrong result, messy refusal, hang. Prints the class
+table per subcommand, then every failure grouped by (subcommand, class, reason) with one
+reproduction command each (the shortest).
+
+Run (from the repository root, one process; the LP cache goes to $GEARPUMP_CACHE or a
+fresh temporary folder):
+
+    PYTHONPATH=src python benchmarks/fuzz_campaign.py --examples 50
+    PYTHONPATH=src python benchmarks/fuzz_campaign.py --examples 200 --commands check,geometry --seed 7
+
+``--seed`` picks another deterministic sample (the CI test uses the derandomized one).
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import os
+import re
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+os.chdir(ROOT)
+
+from hypothesis import HealthCheck, Phase, given, seed, settings  # noqa: E402
+
+from fuzz.harness import CLASSES, run_case  # noqa: E402
+from fuzz.strategies import PUMP_COMMANDS, any_case  # noqa: E402
+
+COMMANDS = (*PUMP_COMMANDS, "bearing")
+
+
+def campaign(command: str, examples: int, scratch: str, random_seed: int | None,
+             long_lists: bool):
+    """Outcomes of ``examples`` drawn runs of ``command``."""
+    outcomes = []
+
+    @settings(max_examples=examples, deadline=None, database=None, phases=[Phase.generate],
+              derandomize=random_seed is None,
+              suppress_health_check=list(HealthCheck))
+    @given(case=any_case(command, scratch, long_lists))
+    def draw(case):
+        outcome = run_case(case)
+        outcomes.append((case, outcome))
+        mark = "." if not outcome.failed else outcome.kind[0].upper()
+        print(mark, end="", flush=True)
+
+    if random_seed is not None:
+        draw = seed(random_seed)(draw)
+    draw()
+    print()
+    return outcomes
+
+
+def signature(outcome) -> str:
+    """The reason with its numbers and quoted values blanked, to group alike failures."""
+    text = re.sub(r'"[^"]*"|\'[^\']*\'', '"…"', outcome.reason)
+    text = re.sub(r"[-+]?\d[\d.eE+-]*", "#", text)
+    return text[:120]
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--examples", type=int, default=30, help="draws per subcommand")
+    parser.add_argument("--commands", default=",".join(COMMANDS),
+                        help=f"comma-separated subset of {','.join(COMMANDS)}")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="random seed (default: the derandomized CI sample)")
+    parser.add_argument("--no-long-lists", action="store_true",
+                        help="cap list lengths at 300 items (default: up to 100 000)")
+    parser.add_argument("--refusals", action="store_true",
+                        help="also list the refusals, grouped by (subcommand, family, reason)")
+    args = parser.parse_args(argv)
+    os.environ.setdefault("GEARPUMP_CACHE", tempfile.mkdtemp(prefix="gpcache-fuzz-"))
+    scratch = tempfile.mkdtemp(prefix="gearpump-fuzz-files-")
+    table, failures, runs = {}, collections.defaultdict(list), 0
+    refusals = collections.Counter()
+    start = time.monotonic()
+    for command in args.commands.split(","):
+        print(f"{command}: ", end="", flush=True)
+        outcomes = campaign(command, args.examples, scratch, args.seed, not args.no_long_lists)
+        runs += len(outcomes)
+        table[command] = collections.Counter(o.kind for _, o in outcomes)
+        for case, outcome in outcomes:
+            if outcome.failed:
+                failures[(command, outcome.kind, signature(outcome))].append(outcome)
+            elif outcome.kind == "refusal":
+                refusals[(command, case.family, signature(outcome))] += 1
+    print(f"\n{runs} runs in {time.monotonic() - start:.0f} s "
+          f"(GEARPUMP_CACHE={os.environ['GEARPUMP_CACHE']})\n")
+    print(f"{'command':<10}" + "".join(f"{c:>10}" for c in CLASSES) + f"{'total':>10}")
+    for command, counts in table.items():
+        print(f"{command:<10}" + "".join(f"{counts.get(c, 0):>10}" for c in CLASSES)
+              + f"{sum(counts.values()):>10}")
+    if args.refusals:
+        print("\nrefusals:")
+        for (command, family, sig), count in sorted(refusals.items()):
+            print(f"  {command:<9} {family:<22} x{count:<3} {sig}")
+    for (command, kind, sig), group in sorted(failures.items()):
+        shortest = min(group, key=lambda o: len(o.command))
+        print(f"\n{command} / {kind} x{len(group)}: {sig}\n{shortest.report()}")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,49 @@
+"""CLI fuzz campaign (issue 9, item 1): every run ends in a result that holds its own checks
+or in the one-line refusal with exit 2 -- never an internal error, a wrong result, a messy
+refusal or a hang.
+
+Bounded for CI: a derandomized (fixed) sample, a fixed number of draws per subcommand, LP at
+the coarsest angular step, ``--max-time`` on every run and one LP cache shared by the module.
+Each test collects every failure of its sample and reports them all, each with the command
+that reproduces it; there is no shrinking (it would rerun LP points many times). The longer
+developer run is ``benchmarks/fuzz_campaign.py``; docs/fuzzing.md describes both.
+"""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+from hypothesis import HealthCheck, Phase, given, settings
+
+from fuzz.harness import run_case
+from fuzz.strategies import ROOT, any_case
+
+#: draws per subcommand in CI (LP and dynamics cost seconds per draw, the others ~0.1 s)
+EXAMPLES = {"check": 40, "geometry": 20, "modal": 30, "bearing": 40, "dynamics": 16, "lp": 8}
+
+
+@pytest.fixture(scope="module")
+def shared_cache(tmp_path_factory):
+    return str(tmp_path_factory.mktemp("lp-cache"))
+
+
+@pytest.mark.parametrize("command", list(EXAMPLES))
+def test_every_run_ends_in_a_checked_result_or_a_clean_refusal(command, shared_cache, tmp_path,
+                                                              monkeypatch):
+    monkeypatch.setenv("GEARPUMP_CACHE", shared_cache)
+    monkeypatch.chdir(ROOT)            # the cases name examples/*.toml relative to the root
+    failures = []
+
+    @settings(max_examples=EXAMPLES[command], derandomize=True, database=None, deadline=None,
+              phases=[Phase.generate], suppress_health_check=list(HealthCheck))
+    @given(case=any_case(command, str(tmp_path)))
+    def campaign(case):
+        outcome = run_case(case)
+        if outcome.failed:
+            failures.append(outcome)
+
+    campaign()
+    assert not failures, (f"{len(failures)} of {EXAMPLES[command]} `{command}` runs failed "
+                          f"(cache {os.environ['GEARPUMP_CACHE']}):\n"
+                          + "\n".join(f.report() for f in failures))
