@@ -32,8 +32,9 @@ os.chdir(ROOT)
 
 from hypothesis import HealthCheck, Phase, given, seed, settings  # noqa: E402
 
-from fuzz.harness import CLASSES, run_case  # noqa: E402
-from fuzz.strategies import PUMP_COMMANDS, any_case  # noqa: E402
+from fuzz import strategies  # noqa: E402
+from fuzz.harness import CLASSES, blames, run_case  # noqa: E402
+from fuzz.strategies import ISSUE_9_CASES, PUMP_COMMANDS, any_case  # noqa: E402
 
 COMMANDS = (*PUMP_COMMANDS, "bearing")
 
@@ -78,15 +79,23 @@ def main(argv=None) -> int:
                         help="cap list lengths at 300 items (default: up to 100 000)")
     parser.add_argument("--refusals", action="store_true",
                         help="also list the refusals, grouped by (subcommand, family, reason)")
+    parser.add_argument("--lp-step", default=None,
+                        help='angular step of the LP draws, e.g. "0.5 deg" (default: the CI\'s '
+                             'coarsest step, 2 deg)')
+    parser.add_argument("--issue-cases", action="store_true",
+                        help="also run the reproductions listed in issue 9")
     args = parser.parse_args(argv)
+    if args.lp_step:
+        strategies.COARSE_STEP = f'"{args.lp_step}"'
     os.environ.setdefault("GEARPUMP_CACHE", tempfile.mkdtemp(prefix="gpcache-fuzz-"))
     scratch = tempfile.mkdtemp(prefix="gearpump-fuzz-files-")
     table, failures, runs = {}, collections.defaultdict(list), 0
-    refusals = collections.Counter()
+    refusals, elsewhere = collections.Counter(), collections.defaultdict(list)
     start = time.monotonic()
     for command in args.commands.split(","):
         print(f"{command}: ", end="", flush=True)
-        outcomes = campaign(command, args.examples, scratch, args.seed, not args.no_long_lists)
+        outcomes = [(case, run_case(case)) for case in ISSUE_9_CASES[command]] if args.issue_cases else []
+        outcomes += campaign(command, args.examples, scratch, args.seed, not args.no_long_lists)
         runs += len(outcomes)
         table[command] = collections.Counter(o.kind for _, o in outcomes)
         for case, outcome in outcomes:
@@ -94,6 +103,10 @@ def main(argv=None) -> int:
                 failures[(command, outcome.kind, signature(outcome))].append(outcome)
             elif outcome.kind == "refusal":
                 refusals[(command, case.family, signature(outcome))] += 1
+                blamed = blames(outcome)
+                if case.fault and blamed and not blamed.startswith(case.fault) \
+                        and not case.fault.startswith(blamed) and case.fault not in ("FILE", "--set"):
+                    elsewhere[(command, case.fault, blamed)].append(outcome)
     print(f"\n{runs} runs in {time.monotonic() - start:.0f} s "
           f"(GEARPUMP_CACHE={os.environ['GEARPUMP_CACHE']})\n")
     print(f"{'command':<10}" + "".join(f"{c:>10}" for c in CLASSES) + f"{'total':>10}")
@@ -104,6 +117,13 @@ def main(argv=None) -> int:
         print("\nrefusals:")
         for (command, family, sig), count in sorted(refusals.items()):
             print(f"  {command:<9} {family:<22} x{count:<3} {sig}")
+    if elsewhere:
+        print("\nrefusals that blame another key than the one given the hostile value "
+              "(review: is the blamed key really at fault?):")
+        for (command, fault, blamed), group in sorted(elsewhere.items()):
+            shortest = min(group, key=lambda o: len(o.command))
+            print(f"  {command:<9} {fault} -> {blamed} x{len(group)}: {shortest.stderr.strip()[:160]}"
+                  f"\n      repro: {shortest.command}")
     for (command, kind, sig), group in sorted(failures.items()):
         shortest = min(group, key=lambda o: len(o.command))
         print(f"\n{command} / {kind} x{len(group)}: {sig}\n{shortest.report()}")

@@ -8,9 +8,12 @@ Classes (the promise of issue 9, item 1):
                 argparse form ``error: gearpump X: ...``) shorter than 600 characters;
 ``internal``    exit 1 "internal error", a traceback, or an exception out of ``main``;
 ``wrong``       exit 0 with a result that breaks its own checks (NaN or null where a number
-                is promised, mass balance, convergence, non-physical values);
+                is promised, mass balance, convergence, non-physical values), or any result
+                for a malformed value that must be refused (``Case.must_refuse``);
 ``messy``       exit 2 (or 0) with stderr that is not the one-line form: several lines, a
                 usage block, an over-long line, a Python warning that leaked out;
+``misleading``  a one-line refusal that blames a command-line flag the run was not given
+                (e.g. ``--speeds`` in ``modal``);
 ``hang``        the run went past its ``--max-time`` by more than the grace below, or had to
                 be stopped by the harness.
 
@@ -32,7 +35,7 @@ from dataclasses import dataclass
 
 from gearpump.cli.main import main
 
-CLASSES = ("ok", "refusal", "internal", "wrong", "messy", "hang")
+CLASSES = ("ok", "refusal", "internal", "wrong", "messy", "misleading", "hang")
 FAILURES = frozenset(CLASSES) - {"ok", "refusal"}
 
 #: longest refusal line accepted [characters]
@@ -42,6 +45,7 @@ GRACE = 10.0
 #: stderr lines allowed next to a result (exit 0): one-line warnings of the package
 _WARNING_LINE = re.compile(r"^(warning|note): .+")
 _REFUSAL = re.compile(r"^error: \S.* = .*: .+|^error: gearpump( \S+)?: .+")
+_BLAMED_FLAG = re.compile(r"^error: (--[a-z-]+) = ")
 
 
 class HarnessTimeout(BaseException):
@@ -146,6 +150,10 @@ def classify(case, code, out: str, err: str, leaked=(), exc=None, wall: float = 
             return outcome("messy", f"refusal line of {len(lines[0])} characters")
         if leaked:
             return outcome("messy", f"leaked Python warning: {_warning_text(leaked[0])}")
+        blamed = _BLAMED_FLAG.match(lines[0])
+        if blamed and blamed.group(1) not in case.argv:
+            return outcome("misleading", f"blames {blamed.group(1)}, which the run was not given"
+                                         + (f" (the fault is {case.fault})" if case.fault else ""))
         return outcome("refusal", lines[0][:200])
     if code != 0:
         return outcome("internal", f"exit status {code}")
@@ -154,10 +162,19 @@ def classify(case, code, out: str, err: str, leaked=(), exc=None, wall: float = 
         return outcome("messy", f"result with stray stderr: {stray[0][:200]}")
     if leaked:
         return outcome("messy", f"leaked Python warning: {_warning_text(leaked[0])}")
+    if case.must_refuse:
+        return outcome("wrong", f"a result for a malformed {case.fault or 'input'} "
+                                f"({case.family}); it must be refused")
     problems = result_problems(case, out)
     if problems:
         return outcome("wrong", "; ".join(problems)[:400])
     return outcome("ok", "result holds its checks")
+
+
+def blames(outcome) -> str | None:
+    """The key or flag a refusal names (``gears.teeth[0]`` -> ``gears.teeth``), or None."""
+    found = re.match(r"^error: (\S+?)(\[\d+\])* = ", outcome.stderr.strip())
+    return found.group(1) if found else None
 
 
 def _warning_text(record) -> str:

@@ -29,7 +29,7 @@ EXAMPLES = {"ch2": "examples/ch2_table1.toml", "ch3": "examples/ch3_table6.toml"
 COARSE_STEP = '"2 deg"'
 
 #: ``--max-time`` given to every run, per subcommand [s]
-MAX_TIME = {"check": 30, "geometry": 30, "modal": 30, "bearing": 30, "dynamics": 30, "lp": 90}
+MAX_TIME = {"check": 30, "geometry": 30, "modal": 30, "bearing": 30, "dynamics": 30, "lp": 60}
 
 
 @dataclass(frozen=True)
@@ -39,13 +39,17 @@ class Case:
     ``asked`` holds SI values the harness checks the result against (``outlet_pressure``,
     ``inlet_pressure`` [Pa]; bearing ``load`` [N], ``viscosity`` [Pa s], ``speed`` [rad/s],
     ``diameter``, ``length``, ``radial_clearance`` [m]) when they are known.
-    ``family`` names the kind of draw ("design", "malformed:nan", ...).
+    ``family`` names the kind of draw ("design", "malformed:nan", ...); ``fault`` the key or
+    flag that was given the hostile value; ``must_refuse`` is true when no result is a right
+    answer (a NaN, a missing unit, an empty item: the value is malformed, not just extreme).
     """
 
     command: str
     argv: tuple[str, ...]
     family: str
     asked: dict = field(default_factory=dict)
+    fault: str | None = None
+    must_refuse: bool = False
 
 
 # ----------------------------------------------------------------------------- designs
@@ -163,7 +167,11 @@ def bearing_case(draw):
     c_um = d_mm * draw(st.floats(0.5, 3.0))      # C/R of 1e-3 .. 6e-3 (1 um per mm of D)
     mu_mpas = draw(st.floats(1.0, 200.0))
     rpm = draw(st.floats(100.0, 10000.0))
-    load_n = draw(st.floats(10.0, 50000.0))
+    # the load from a Sommerfeld number S = mu N L D / W (R/C)^2 in [0.01, 10], mostly
+    # inside the range where the film carries it (eccentricity below ~0.95)
+    sommerfeld = 10 ** draw(st.floats(-2.0, 1.0))
+    load_n = (mu_mpas * 1e-3 * rpm / 60 * length_mm * d_mm * 1e-6 / sommerfeld
+              * (d_mm * 1e3 / 2 / c_um) ** 2)
     flags = {"--diameter": f"{_fmt(d_mm)} mm", "--length": f"{_fmt(length_mm)} mm",
              "--radial-clearance": f"{_fmt(c_um)} um", "--viscosity": f"{_fmt(mu_mpas)} mPa*s",
              "--speed": f"{_fmt(rpm)} rpm", "--load": f"{_fmt(load_n)} N"}
@@ -234,7 +242,8 @@ def _text(value: str) -> str:
 
 @st.composite
 def hostile_value(draw, kind: str, pair: bool, long_lists: bool = True):
-    """(family, text after ``KEY=``) for one malformed or extreme value of a key of ``kind``."""
+    """(family, text after ``KEY=``, must it be refused?) for one malformed or extreme value of
+    a key of ``kind``."""
     unit, typical, wrong = KINDS[kind]
     unit = unit or ""
     family = draw(st.sampled_from([
@@ -244,10 +253,12 @@ def hostile_value(draw, kind: str, pair: bool, long_lists: bool = True):
     def q(number: str) -> str:                 # a quantity as the key expects it
         return _text(f"{number} {unit}".strip()) if unit else number
 
+    malformed = family in ("wrong_unit", "nan", "inf", "empty", "nested", "wrong_type", "long_list")
     if family == "wrong_unit":
         text = _text(f"{typical} {wrong or 'mm'}")
     elif family == "no_unit":
         text = draw(st.sampled_from([f"{typical}", _text(f"{typical}"), f"{typical}{unit}x"]))
+        malformed = bool(unit) or text != f"{typical}"
     elif family == "nan":
         text = draw(st.sampled_from(["nan", q("nan"), _text(f"NaN {unit}")]))
     elif family == "inf":
@@ -269,6 +280,9 @@ def hostile_value(draw, kind: str, pair: bool, long_lists: bool = True):
         text = draw(st.sampled_from([
             "true", "{a = 1}", "1979-05-27", "07:32:00", _text("fourteen"), "[1, 2, 3]",
             f"[{q(str(typical))}, {q(str(typical))}, {q(str(typical))}]", "14.0", "0x10"]))
+        # a float for a plain number, a hex integer for a count or a number, are well-formed
+        malformed = not ((text == "14.0" and kind == "number")
+                         or (text == "0x10" and kind in ("count", "number")))
     elif family == "long_list":
         n = draw(st.integers(3, 100000 if long_lists else 300))
         text = "[" + ", ".join([q(str(typical))] * n) + "]"
@@ -282,7 +296,7 @@ def hostile_value(draw, kind: str, pair: bool, long_lists: bool = True):
     if pair and draw(st.booleans()) and family not in ("nested", "long_list", "empty"):
         good = q(str(typical)) if kind != "count" else str(int(typical))
         text = draw(st.sampled_from([f"[{text}, {good}]", f"[{good}, {text}]", f"[{text}]"]))
-    return f"malformed:{family}", text
+    return f"malformed:{family}", text, malformed
 
 
 @st.composite
@@ -292,10 +306,10 @@ def malformed_case(draw, command: str, long_lists: bool = True):
     if draw(st.sampled_from([False] * 12 + [True])):
         key = draw(st.sampled_from(["gears.teth", "gears.facewidth.x", "casing.radial_clearance.a",
                                     "", ".", "oil..density", "lp.newton_tolerance ", "ø.ü"]))
-        family, value = "malformed:key", '"1 mm"'
+        family, value, malformed = "malformed:key", '"1 mm"', True
     else:
         key, kind, pair = draw(st.sampled_from(KEYS))
-        family, value = draw(hostile_value(kind, pair, long_lists))
+        family, value, malformed = draw(hostile_value(kind, pair, long_lists))
         if key.startswith(("casing.relief_grooves", "bearings")):
             path = EXAMPLES["ch3"]      # the file that has these tables
     sets = [f"{key}={value}"]
@@ -306,9 +320,14 @@ def malformed_case(draw, command: str, long_lists: bool = True):
     if command == "dynamics":
         extra = ["--speeds", "2000:2000:1", "--pressures", "20bar"]
     argv = (command, path, "--json", *_set_args(sets), *extra, *_max_time(command))
-    return Case(command, argv, family)
+    return Case(command, argv, family, fault=key.strip() or "--set", must_refuse=malformed)
 
 
+#: values of --speeds / --pressures / --trap that no result answers rightly
+MUST_REFUSE = {"", " ", "2000", "2000:3000", "a:b:c", "3000:2000:3", "2000:3000:0", "2000:3000:-1",
+               "0:1000:2", "-1000:1000:2", "nan:nan:1", "inf:inf:1", "2000:2000:1.5",
+               "2000:3000:1", "2000:2000:1:1", ",", "10,,20bar", "20bar,", "nan bar", "inf bar",
+               "-5bar", "0bar", "20", "20,30", "20m", "20bar;30bar", "X", "w", "😀", "none,W"}
 SPEEDS = ["", " ", "2000", "2000:3000", "a:b:c", "3000:2000:3", "2000:3000:0", "2000:3000:-1",
           "0:1000:2", "-1000:1000:2", "nan:nan:1", "inf:inf:1", "2000:2000:1.5", "2000:3000:1",
           "2000rpm:3000rpm:2", "1e308:1e308:1", "1e-300:1e-300:1", "２０００:２０００:1",
@@ -329,7 +348,8 @@ def dynamics_flag_case(draw):
                                         "--trap": TRAPS}[flag]))
     argv = ("dynamics", path, "--json", *[a for kv in flags.items() for a in kv],
             *_max_time("dynamics"))
-    return Case("dynamics", argv, f"malformed:flag{flag}")
+    return Case("dynamics", argv, f"malformed:flag{flag}", fault=flag,
+                must_refuse=flags[flag] in MUST_REFUSE)
 
 
 BEARING_UNITS = {"--diameter": ("mm", 12.0), "--length": ("mm", 10.0),
@@ -358,7 +378,9 @@ def bearing_flag_case(draw):
     else:
         flags[flag] = value
     argv = ("bearing", *[a for kv in flags.items() for a in kv], "--json", *_max_time("bearing"))
-    return Case("bearing", argv, f"malformed:{family}")
+    must_refuse = family in ("wrong_unit", "no_unit", "nan", "inf", "negative", "zero", "empty",
+                             "missing")
+    return Case("bearing", argv, f"malformed:{family}", fault=flag, must_refuse=must_refuse)
 
 
 #: damaged pump files the harness writes under its scratch folder (name -> bytes)
@@ -392,7 +414,8 @@ def file_case(draw, command: str, scratch: str):
         Path(path).write_bytes(DAMAGED_FILES[choice])
     extra = ["--speeds", "2000:2000:1"] if command == "dynamics" else []
     argv = (command, path, "--json", *extra, *_max_time(command))
-    return Case(command, argv, f"malformed:file:{choice}")
+    return Case(command, argv, f"malformed:file:{choice}", fault="FILE",
+                must_refuse=True)
 
 
 PUMP_COMMANDS = ("check", "geometry", "lp", "dynamics", "modal")
@@ -407,3 +430,61 @@ def any_case(command: str, scratch: str, long_lists: bool = True):
     if command == "dynamics":
         options.append(dynamics_flag_case())
     return st.one_of(options)
+
+
+# ----------------------------------------------------------------------------- issue 9 cases
+
+_CH2, _CH3 = EXAMPLES["ch2"], EXAMPLES["ch3"]
+_DYN_POINT = ("--speeds", "2000:2000:1", "--pressures", "20bar")
+
+
+def _known(command: str, path: str, *sets: str, extra: tuple[str, ...] = (),
+           fault: str | None = None) -> Case:
+    """An issue-9 reproduction; with ``fault`` it is malformed there and must be refused."""
+    step = (f"kinematics.angular_step={COARSE_STEP}",) if command == "lp" else ()
+    argv = (command, path, "--json", *_set_args((*sets, *step)), *extra, *_max_time(command))
+    return Case(command, argv, "issue-9", fault=fault, must_refuse=fault is not None)
+
+
+#: the reproductions listed in issue 9 that fit the campaign, run before the random draws
+ISSUE_9_CASES = {
+    "check": [
+        _known("check", _CH2, 'gears.normal_pressure_angle="15 deg"', "gears.profile_shift=[-0.26, -0.26]"),
+        _known("check", _CH2, 'casing.radial_clearance="1e30 um"'),
+        _known("check", _CH2, 'gears.normal_module="1 um"', 'gears.facewidth="10 um"',
+               "gears.teeth=[12, 12]"),
+        _known("check", _CH3, "gears.teeth=[12, 12]", 'gears.normal_pressure_angle="25 deg"'),
+        _known("check", _CH2, "gears.teeth=" + "[" * 1000 + "14" + "]" * 1000),
+    ],
+    "geometry": [
+        _known("geometry", _CH2, 'casing.radial_clearance="1 km"'),
+        _known("geometry", _CH2, 'gears.normal_module="1 um"', 'gears.facewidth="10 um"',
+               "gears.teeth=[12, 12]"),
+    ],
+    "lp": [
+        _known("lp", _CH3, 'casing.lateral_clearance="10 m"'),
+        _known("lp", _CH3, 'casing.radial_clearance="1e30 um"'),
+        _known("lp", _CH3, 'oil.bulk_modulus="1 Pa"'),
+        _known("lp", _CH3, 'lp.newton_tolerance="1e-30 Pa"'),
+    ],
+    "dynamics": [
+        _known("dynamics", _CH2, 'dynamics.density="1e-9 kg/m^3"', extra=_DYN_POINT),
+        _known("dynamics", _CH2, 'dynamics.mesh_stiffness="1e20 N/m"', extra=_DYN_POINT),
+        _known("dynamics", _CH2, 'dynamics.masses=["1e-12 kg", "1e-12 kg"]', extra=_DYN_POINT),
+        _known("dynamics", _CH2, "dynamics.steps_per_mesh_period=100000000", extra=_DYN_POINT),
+        _known("dynamics", _CH2, "dynamics.bearing_damping_pattern=[[[nan, 0.2], [0.2, 0.08]], "
+                                 "[[1.0, -0.2], [-0.2, 0.08]]]", extra=_DYN_POINT,
+               fault="dynamics.bearing_damping_pattern"),
+        _known("dynamics", _CH2, extra=("--speeds", "2000:2000:1", "--pressures", "10,,20bar"),
+               fault="--pressures"),
+        _known("dynamics", _CH2, extra=("--speeds", "", "--pressures", "20bar"), fault="--speeds"),
+    ],
+    "modal": [
+        _known("modal", _CH2, 'dynamics.density="1e-9 kg/m^3"'),
+        _known("modal", _CH2, 'dynamics.mesh_stiffness="1e20 N/m"'),
+        _known("modal", _CH2, "dynamics.bearing_damping_pattern=[[[nan, 0.2], [0.2, 0.08]], "
+                              "[[1.0, -0.2], [-0.2, 0.08]]]",
+               fault="dynamics.bearing_damping_pattern"),
+    ],
+    "bearing": [],
+}

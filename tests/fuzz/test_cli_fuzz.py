@@ -17,7 +17,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 
 from fuzz.harness import run_case
-from fuzz.strategies import ROOT, any_case
+from fuzz.strategies import ISSUE_9_CASES, ROOT, any_case
 
 #: draws per subcommand in CI (LP and dynamics cost seconds per draw, the others ~0.1 s)
 EXAMPLES = {"check": 40, "geometry": 20, "modal": 30, "bearing": 40, "dynamics": 16, "lp": 8}
@@ -33,7 +33,7 @@ def test_every_run_ends_in_a_checked_result_or_a_clean_refusal(command, shared_c
                                                               monkeypatch):
     monkeypatch.setenv("GEARPUMP_CACHE", shared_cache)
     monkeypatch.chdir(ROOT)            # the cases name examples/*.toml relative to the root
-    failures = []
+    failures = [outcome for outcome in map(run_case, ISSUE_9_CASES[command]) if outcome.failed]
 
     @settings(max_examples=EXAMPLES[command], derandomize=True, database=None, deadline=None,
               phases=[Phase.generate], suppress_health_check=list(HealthCheck))
@@ -44,6 +44,7 @@ def test_every_run_ends_in_a_checked_result_or_a_clean_refusal(command, shared_c
             failures.append(outcome)
 
     campaign()
-    assert not failures, (f"{len(failures)} of {EXAMPLES[command]} `{command}` runs failed "
+    runs = EXAMPLES[command] + len(ISSUE_9_CASES[command])
+    assert not failures, (f"{len(failures)} of {runs} `{command}` runs failed "
                           f"(cache {os.environ['GEARPUMP_CACHE']}):\n"
                           + "\n".join(f.report() for f in failures))

@@ -97,3 +97,22 @@ def test_a_bearing_result_is_held_against_the_sommerfeld_number():
     assert classify(case, 0, json.dumps(result), "").kind == "ok"
     result["sommerfeld_number"] *= 2
     assert classify(case, 0, json.dumps(result), "").kind == "wrong"
+
+
+def test_a_refusal_that_blames_a_flag_the_run_was_not_given_is_misleading():
+    case = Case("modal", ("modal", "examples/ch2_table1.toml", "--json", "--max-time", "30"),
+                "issue-9", fault="dynamics.mesh_stiffness")
+    err = 'error: --speeds = "2000 rpm": too slow for the explicit integrator; use higher speeds\n'
+    assert classify(case, 2, "", err).kind == "misleading"
+    assert classify(case, 2, "", REFUSAL).kind == "refusal"
+
+
+def test_a_result_for_a_value_that_must_be_refused_is_wrong():
+    argv = ("dynamics", "examples/ch2_table1.toml", "--json", "--pressures", "10,,20bar",
+            "--max-time", "30")
+    case = Case("dynamics", argv, "malformed:flag--pressures", fault="--pressures",
+                must_refuse=True)
+    result = {"converged_points": 2, "points": 2, "mesh_force_rms_n": [[70.0], [71.0]],
+              "outlet_pressures_pa": [1e6, 2e6]}
+    outcome = classify(case, 0, json.dumps(result), "")
+    assert outcome.kind == "wrong" and "--pressures" in outcome.reason
