@@ -61,6 +61,26 @@ def campaign(command: str, examples: int, scratch: str, random_seed: int | None,
     return outcomes
 
 
+def minimise(case, outcome):
+    """Drop ``--set`` overrides one at a time while the run still fails the same way
+    (same class and reason signature); the shortest such case and its outcome."""
+    import dataclasses
+
+    key = (outcome.kind, signature(outcome))
+    i = 0
+    while i < len(case.argv):
+        if case.argv[i] != "--set":
+            i += 1
+            continue
+        trial = dataclasses.replace(case, argv=case.argv[:i] + case.argv[i + 2:])
+        result = run_case(trial)
+        if (result.kind, signature(result)) == key:
+            case, outcome = trial, result
+        else:
+            i += 2
+    return case, outcome
+
+
 def signature(outcome) -> str:
     """The reason with its numbers and quoted values blanked, to group alike failures."""
     text = re.sub(r'"[^"]*"|\'[^\']*\'', '"…"', outcome.reason)
@@ -82,6 +102,9 @@ def main(argv=None) -> int:
     parser.add_argument("--lp-step", default=None,
                         help='angular step of the LP draws, e.g. "0.5 deg" (default: the CI\'s '
                              'coarsest step, 2 deg)')
+    parser.add_argument("--minimise", action="store_true",
+                        help="shorten each failure group's reproduction by dropping --set "
+                             "overrides that it does not need (reruns the case)")
     parser.add_argument("--issue-cases", action="store_true",
                         help="also run the reproductions listed in issue 9")
     args = parser.parse_args(argv)
@@ -89,7 +112,7 @@ def main(argv=None) -> int:
         strategies.COARSE_STEP = f'"{args.lp_step}"'
     os.environ.setdefault("GEARPUMP_CACHE", tempfile.mkdtemp(prefix="gpcache-fuzz-"))
     scratch = tempfile.mkdtemp(prefix="gearpump-fuzz-files-")
-    table, failures, runs = {}, collections.defaultdict(list), 0
+    table, failures, runs, slowest = {}, collections.defaultdict(list), 0, {}
     refusals, elsewhere = collections.Counter(), collections.defaultdict(list)
     start = time.monotonic()
     for command in args.commands.split(","):
@@ -98,9 +121,10 @@ def main(argv=None) -> int:
         outcomes += campaign(command, args.examples, scratch, args.seed, not args.no_long_lists)
         runs += len(outcomes)
         table[command] = collections.Counter(o.kind for _, o in outcomes)
+        slowest[command] = max((o for _, o in outcomes), key=lambda o: o.wall)
         for case, outcome in outcomes:
             if outcome.failed:
-                failures[(command, outcome.kind, signature(outcome))].append(outcome)
+                failures[(command, outcome.kind, signature(outcome))].append((case, outcome))
             elif outcome.kind == "refusal":
                 refusals[(command, case.family, signature(outcome))] += 1
                 blamed = blames(outcome)
@@ -109,10 +133,13 @@ def main(argv=None) -> int:
                     elsewhere[(command, case.fault, blamed)].append(outcome)
     print(f"\n{runs} runs in {time.monotonic() - start:.0f} s "
           f"(GEARPUMP_CACHE={os.environ['GEARPUMP_CACHE']})\n")
-    print(f"{'command':<10}" + "".join(f"{c:>10}" for c in CLASSES) + f"{'total':>10}")
+    print(f"{'command':<10}" + "".join(f"{c:>11}" for c in CLASSES) + f"{'total':>11}")
     for command, counts in table.items():
-        print(f"{command:<10}" + "".join(f"{counts.get(c, 0):>10}" for c in CLASSES)
-              + f"{sum(counts.values()):>10}")
+        print(f"{command:<10}" + "".join(f"{counts.get(c, 0):>11}" for c in CLASSES)
+              + f"{sum(counts.values()):>11}")
+    print("\nslowest run per subcommand:")
+    for command, outcome in slowest.items():
+        print(f"  {command:<9} {outcome.wall:6.1f} s  [{outcome.kind}] {outcome.command[:300]}")
     if args.refusals:
         print("\nrefusals:")
         for (command, family, sig), count in sorted(refusals.items()):
@@ -125,7 +152,9 @@ def main(argv=None) -> int:
             print(f"  {command:<9} {fault} -> {blamed} x{len(group)}: {shortest.stderr.strip()[:160]}"
                   f"\n      repro: {shortest.command}")
     for (command, kind, sig), group in sorted(failures.items()):
-        shortest = min(group, key=lambda o: len(o.command))
+        case, shortest = min(group, key=lambda pair: len(pair[1].command))
+        if args.minimise:
+            case, shortest = minimise(case, shortest)
         print(f"\n{command} / {kind} x{len(group)}: {sig}\n{shortest.report()}")
     return 1 if failures else 0
 

@@ -13,7 +13,8 @@ Classes (the promise of issue 9, item 1):
 ``messy``       exit 2 (or 0) with stderr that is not the one-line form: several lines, a
                 usage block, an over-long line, a Python warning that leaked out;
 ``misleading``  a one-line refusal that blames a command-line flag the run was not given
-                (e.g. ``--speeds`` in ``modal``);
+                (e.g. ``--speeds`` in ``modal``), or a flag when the hostile value was in a
+                pump-file key (``dynamics.mesh_stiffness`` blamed on ``--speeds``);
 ``hang``        the run went past its ``--max-time`` by more than the grace below, or had to
                 be stopped by the harness.
 
@@ -154,6 +155,8 @@ def classify(case, code, out: str, err: str, leaked=(), exc=None, wall: float = 
         if blamed and blamed.group(1) not in case.argv:
             return outcome("misleading", f"blames {blamed.group(1)}, which the run was not given"
                                          + (f" (the fault is {case.fault})" if case.fault else ""))
+        if blamed and case.fault and not case.fault.startswith("-") and case.fault != "FILE":
+            return outcome("misleading", f"blames {blamed.group(1)} for a hostile {case.fault}")
         return outcome("refusal", lines[0][:200])
     if code != 0:
         return outcome("internal", f"exit status {code}")

@@ -313,6 +313,8 @@ def malformed_case(draw, command: str, long_lists: bool = True):
         if key.startswith(("casing.relief_grooves", "bearings")):
             path = EXAMPLES["ch3"]      # the file that has these tables
     sets = [f"{key}={value}"]
+    if command in ("dynamics", "modal") and path == EXAMPLES["ch3"]:
+        sets.insert(0, 'dynamics.shaft_diameter="22 mm"')   # ch3 has no input shaft
     extra: list[str] = []
     if command == "lp":
         sets.append(f"kinematics.angular_step={COARSE_STEP}")
@@ -346,7 +348,8 @@ def dynamics_flag_case(draw):
     flags = {"--speeds": "2000:2000:1", "--pressures": "20bar"}
     flags[flag] = draw(st.sampled_from({"--speeds": SPEEDS, "--pressures": PRESSURES,
                                         "--trap": TRAPS}[flag]))
-    argv = ("dynamics", path, "--json", *[a for kv in flags.items() for a in kv],
+    shaft = ("--set", 'dynamics.shaft_diameter="22 mm"') if path == EXAMPLES["ch3"] else ()
+    argv = ("dynamics", path, "--json", *shaft, *[a for kv in flags.items() for a in kv],
             *_max_time("dynamics"))
     return Case("dynamics", argv, f"malformed:flag{flag}", fault=flag,
                 must_refuse=flags[flag] in MUST_REFUSE)

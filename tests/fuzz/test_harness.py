@@ -116,3 +116,11 @@ def test_a_result_for_a_value_that_must_be_refused_is_wrong():
               "outlet_pressures_pa": [1e6, 2e6]}
     outcome = classify(case, 0, json.dumps(result), "")
     assert outcome.kind == "wrong" and "--pressures" in outcome.reason
+
+
+def test_a_flag_blamed_for_a_hostile_pump_file_key_is_misleading():
+    argv = ("dynamics", "examples/ch2_table1.toml", "--json", "--set",
+            'dynamics.mesh_stiffness="1e20 N/m"', "--speeds", "2000:2000:1", "--max-time", "30")
+    case = Case("dynamics", argv, "malformed:extreme", fault="dynamics.mesh_stiffness")
+    err = 'error: --speeds = "2000 rpm": too slow for the explicit integrator; use higher speeds\n'
+    assert classify(case, 2, "", err).kind == "misleading"
