@@ -61,6 +61,12 @@ def campaign(command: str, examples: int, scratch: str, random_seed: int | None,
     return outcomes
 
 
+#: overrides the minimiser keeps: they bound the cost of the run, or set the operating point
+#: that the result is checked against (``Case.asked``)
+_COST_KEYS = ("kinematics.angular_step=", "lp.axial_slices=", "operating.outlet_pressure=",
+              "operating.inlet_pressure=")
+
+
 def minimise(case, outcome):
     """Drop ``--set`` overrides one at a time while the run still fails the same way
     (same class and reason signature); the shortest such case and its outcome."""
@@ -69,7 +75,7 @@ def minimise(case, outcome):
     key = (outcome.kind, signature(outcome))
     i = 0
     while i < len(case.argv):
-        if case.argv[i] != "--set":
+        if case.argv[i] != "--set" or case.argv[i + 1].startswith(_COST_KEYS):
             i += 1
             continue
         trial = dataclasses.replace(case, argv=case.argv[:i] + case.argv[i + 2:])
