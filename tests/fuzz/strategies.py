@@ -316,9 +316,8 @@ def malformed_case(draw, command: str, long_lists: bool = True):
     if command in ("dynamics", "modal") and path == EXAMPLES["ch3"]:
         sets.insert(0, 'dynamics.shaft_diameter="22 mm"')   # ch3 has no input shaft
     extra: list[str] = []
-    if command == "lp":
-        sets.append(f"kinematics.angular_step={COARSE_STEP}")
-        sets.append("lp.axial_slices=2")
+    if command == "lp":       # before the hostile value, which may be one of these keys
+        sets[:0] = [f"kinematics.angular_step={COARSE_STEP}", "lp.axial_slices=2"]
     if command == "dynamics":
         extra = ["--speeds", "2000:2000:1", "--pressures", "20bar"]
     argv = (command, path, "--json", *_set_args(sets), *extra, *_max_time(command))
