@@ -155,7 +155,8 @@ def classify(case, code, out: str, err: str, leaked=(), exc=None, wall: float = 
         if blamed and blamed.group(1) not in case.argv:
             return outcome("misleading", f"blames {blamed.group(1)}, which the run was not given"
                                          + (f" (the fault is {case.fault})" if case.fault else ""))
-        if blamed and case.fault and not case.fault.startswith("-") and case.fault != "FILE":
+        if (blamed and blamed.group(1) != "--set" and case.fault
+                and not case.fault.startswith("-") and case.fault != "FILE"):
             return outcome("misleading", f"blames {blamed.group(1)} for a hostile {case.fault}")
         return outcome("refusal", lines[0][:200])
     if code != 0:

@@ -29,7 +29,7 @@ EXAMPLES = {"ch2": "examples/ch2_table1.toml", "ch3": "examples/ch3_table6.toml"
 COARSE_STEP = '"2 deg"'
 
 #: ``--max-time`` given to every run, per subcommand [s]
-MAX_TIME = {"check": 30, "geometry": 30, "modal": 30, "bearing": 30, "dynamics": 30, "lp": 60}
+MAX_TIME = {"check": 30, "geometry": 30, "modal": 30, "bearing": 30, "dynamics": 30, "lp": 40}
 
 
 @dataclass(frozen=True)
@@ -416,8 +416,9 @@ def file_case(draw, command: str, scratch: str):
         Path(path).write_bytes(DAMAGED_FILES[choice])
     extra = ["--speeds", "2000:2000:1"] if command == "dynamics" else []
     argv = (command, path, "--json", *extra, *_max_time(command))
+    # a file cut inside its last comment is still a whole pump file: only (a) or (b) is asked
     return Case(command, argv, f"malformed:file:{choice}", fault="FILE",
-                must_refuse=True)
+                must_refuse=choice != "truncated")
 
 
 PUMP_COMMANDS = ("check", "geometry", "lp", "dynamics", "modal")

@@ -124,3 +124,12 @@ def test_a_flag_blamed_for_a_hostile_pump_file_key_is_misleading():
     case = Case("dynamics", argv, "malformed:extreme", fault="dynamics.mesh_stiffness")
     err = 'error: --speeds = "2000 rpm": too slow for the explicit integrator; use higher speeds\n'
     assert classify(case, 2, "", err).kind == "misleading"
+
+
+def test_blaming_the_set_flag_for_a_malformed_key_path_is_a_refusal():
+    argv = ("check", "examples/ch2_table1.toml", "--json", "--set", 'gears.facewidth.x="1 mm"',
+            "--max-time", "30")
+    case = Case("check", argv, "malformed:key", fault="gears.facewidth.x", must_refuse=True)
+    err = ("error: --set = \"gears.facewidth.x=\\\"1 mm\\\"\": 'gears.facewidth' is not a table, "
+           "so 'gears.facewidth.x' cannot be set\n")
+    assert classify(case, 2, "", err).kind == "refusal"
