@@ -269,6 +269,14 @@ def _check_lp(case, d) -> list[str]:
                      f"{asked_out / 1e5:.4g} bar asked")
     if any(v < 0 for v in d["leakage_m3_s"].values()):
         p.append(f"negative leakage {d['leakage_m3_s']}")
+    if not _close(d["mean_outlet_flow_m3_s"], eta * d["theoretical_flow_m3_s"], 1e-9):
+        p.append("mean outlet flow != volumetric efficiency x theoretical flow")
+    speed = case.asked.get("speed")
+    if speed:
+        q_th = d["displacement_m3_per_rev"] * speed / (2 * math.pi)
+        if not _close(d["theoretical_flow_m3_s"], q_th, 1e-3):
+            p.append(f"theoretical flow {d['theoretical_flow_m3_s']:.6g} m^3/s != displacement x "
+                     f"speed = {q_th:.6g} m^3/s")
     return p
 
 

@@ -91,6 +91,7 @@ def design(draw, max_teeth: int = 40, helical: bool = True, wild_shift: bool = T
         shifts = [round(max(_undercut_free_shift(z, alpha, beta, dedendum, fillet), -0.5) + 0.01
                         + draw(st.floats(0.0, 0.4)), 3) for z in (z1, z2)]
     facewidth_mm = module_mm * draw(st.floats(3.0, 25.0))
+    rpm = _fmt(draw(st.floats(500.0, 5000.0)))
     inlet_bar = draw(st.floats(0.7, 3.0))
     outlet_bar = inlet_bar + draw(st.floats(1.0, 250.0))
     sets = [
@@ -111,7 +112,7 @@ def design(draw, max_teeth: int = 40, helical: bool = True, wild_shift: bool = T
         f'oil.density="{_fmt(draw(st.floats(780.0, 920.0)))} kg/m^3"',
         f'oil.viscosity="{_fmt(draw(st.floats(3.0, 80.0)))} mPa*s"',
         f'oil.bulk_modulus="{_fmt(draw(st.floats(0.8, 2.0)))} GPa"',
-        f'operating.speed="{_fmt(draw(st.floats(500.0, 5000.0)))} rpm"',
+        f'operating.speed="{rpm} rpm"',
         f'operating.inlet_pressure="{_fmt(inlet_bar, 6)} bar"',
         f'operating.outlet_pressure="{_fmt(outlet_bar, 6)} bar"',
     ]
@@ -120,7 +121,7 @@ def design(draw, max_teeth: int = 40, helical: bool = True, wild_shift: bool = T
         sets.append(f'casing.relief_grooves.bridge_width="{_fmt(bridge)} mm"')
         sets.append(f'casing.relief_grooves.depth="{_fmt(module_mm * draw(st.floats(0.3, 1.5)))} mm"')
     asked = {"outlet_pressure": float(_fmt(outlet_bar, 6)) * 1e5,
-             "inlet_pressure": float(_fmt(inlet_bar, 6)) * 1e5}
+             "inlet_pressure": float(_fmt(inlet_bar, 6)) * 1e5, "speed": float(rpm) * math.pi / 30}
     return EXAMPLES[base], sets, asked
 
 

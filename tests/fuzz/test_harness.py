@@ -14,9 +14,11 @@ from fuzz.harness import classify, run_case
 from fuzz.strategies import ROOT, Case
 
 LP_ARGV = ("lp", "examples/ch3_table6.toml", "--json", "--max-time", "60")
-ASKED = {"outlet_pressure": 29.01325e5, "inlet_pressure": 1.01325e5}
+ASKED = {"outlet_pressure": 29.01325e5, "inlet_pressure": 1.01325e5, "speed": 3020 * math.pi / 30}
 LP_RESULT = {
     "volumetric_efficiency": 0.99755, "mass_balance_error": 2.6e-13, "converged": True,
+    "theoretical_flow_m3_s": 4.07698e-5, "mean_outlet_flow_m3_s": 0.99755 * 4.07698e-5,
+    "displacement_m3_per_rev": 8.09996e-7,
     "mean_outlet_pressure_pa": 29.0137e5, "min_pressure_pa": 861.2,
     "leakage_m3_s": {"tip_drive": 3.7e-7, "lateral_drive": 6.9e-8}, "files": [],
 }
@@ -43,6 +45,9 @@ def test_a_result_that_holds_its_checks_is_ok():
     (lambda d: d.update(volumetric_efficiency=None), "null"),
     (lambda d: d["leakage_m3_s"].update(tip_drive=-1e-7), "negative leakage"),
     (lambda d: d.pop("mass_balance_error"), "lacks"),
+    (lambda d: d.update(theoretical_flow_m3_s=2 * 4.07698e-5,
+                        mean_outlet_flow_m3_s=0.99755 * 2 * 4.07698e-5), "theoretical flow"),
+    (lambda d: d.update(mean_outlet_flow_m3_s=4.07698e-5), "mean outlet flow"),
 ])
 def test_a_result_that_breaks_its_checks_is_wrong(change, words):
     outcome = lp_outcome(change)
