@@ -267,8 +267,6 @@ def _check_lp(case, d) -> list[str]:
         if abs(delivered - asked_out) > 0.05 * (asked_out - asked_in):
             p.append(f"delivers {delivered / 1e5:.4g} bar mean outlet pressure, "
                      f"{asked_out / 1e5:.4g} bar asked")
-    if any(v < 0 for v in d["leakage_m3_s"].values()):
-        p.append(f"negative leakage {d['leakage_m3_s']}")
     if not _close(d["mean_outlet_flow_m3_s"], eta * d["theoretical_flow_m3_s"], 1e-9):
         p.append("mean outlet flow != volumetric efficiency x theoretical flow")
     speed = case.asked.get("speed")

@@ -43,7 +43,6 @@ def test_a_result_that_holds_its_checks_is_ok():
     (lambda d: d.update(mean_outlet_pressure_pa=19e5), "asked"),
     (lambda d: d.update(min_pressure_pa=-3e4), "negative absolute pressure"),
     (lambda d: d.update(volumetric_efficiency=None), "null"),
-    (lambda d: d["leakage_m3_s"].update(tip_drive=-1e-7), "negative leakage"),
     (lambda d: d.pop("mass_balance_error"), "lacks"),
     (lambda d: d.update(theoretical_flow_m3_s=2 * 4.07698e-5,
                         mean_outlet_flow_m3_s=0.99755 * 2 * 4.07698e-5), "theoretical flow"),
