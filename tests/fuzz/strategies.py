@@ -263,9 +263,10 @@ def hostile_value(draw, kind: str, pair: bool, long_lists: bool = True):
     elif family == "nan":
         text = draw(st.sampled_from(["nan", q("nan"), _text(f"NaN {unit}")]))
     elif family == "inf":
-        text = draw(st.sampled_from(["inf", "-inf", q("inf"), q("-inf"), _text(f"1e999 {unit}")]))
-    elif family == "huge":
-        text = q(f"1e{draw(st.integers(6, 308))}")
+        text = draw(st.sampled_from(["inf", "-inf", q("inf"), q("-inf"), q("1e999"), q("-1e999")]))
+    elif family == "huge":          # past 1e308 a float overflows to inf: must be refused
+        exponent = draw(st.integers(6, 400))
+        text, malformed = q(f"1e{exponent}"), exponent > 308
     elif family == "tiny":
         text = q(f"1e-{draw(st.integers(6, 320))}")
     elif family == "negative":
@@ -450,7 +451,8 @@ def _known(command: str, path: str, *sets: str, extra: tuple[str, ...] = (),
     return Case(command, argv, "issue-9", fault=fault, must_refuse=fault is not None)
 
 
-#: the reproductions listed in issue 9 that fit the campaign, run before the random draws
+#: the reproductions listed in issue 9 that fit the campaign (and one hand-picked overflow),
+#: run before the random draws
 ISSUE_9_CASES = {
     "check": [
         _known("check", _CH2, 'gears.normal_pressure_angle="15 deg"', "gears.profile_shift=[-0.26, -0.26]"),
@@ -459,6 +461,8 @@ ISSUE_9_CASES = {
                "gears.teeth=[12, 12]"),
         _known("check", _CH3, "gears.teeth=[12, 12]", 'gears.normal_pressure_angle="25 deg"'),
         _known("check", _CH2, "gears.teeth=" + "[" * 1000 + "14" + "]" * 1000),
+        # not in the issue: a float overflow on a key with no upper bound
+        _known("check", _CH2, 'gears.facewidth="1e999 mm"', fault="gears.facewidth"),
     ],
     "geometry": [
         _known("geometry", _CH2, 'casing.radial_clearance="1 km"'),
