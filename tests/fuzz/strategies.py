@@ -326,8 +326,9 @@ def malformed_case(draw, command: str, long_lists: bool = True):
     return Case(command, argv, family, fault=key.strip() or "--set", must_refuse=malformed)
 
 
-#: values of --speeds / --pressures / --trap that no result answers rightly
-MUST_REFUSE = {"", " ", "2000", "2000:3000", "a:b:c", "3000:2000:3", "2000:3000:0", "2000:3000:-1",
+#: values of --speeds / --pressures / --trap that no result answers rightly (a single speed,
+#: "2000", is a valid --speeds since issue 9: CHANGELOG.md)
+MUST_REFUSE = {"", " ", "2000:3000", "a:b:c", "3000:2000:3", "2000:3000:0", "2000:3000:-1",
                "0:1000:2", "-1000:1000:2", "nan:nan:1", "inf:inf:1", "2000:2000:1.5",
                "2000:3000:1", "2000:2000:1:1", ",", "10,,20bar", "20bar,", "nan bar", "inf bar",
                "-5bar", "0bar", "20", "20,30", "20m", "20bar;30bar", "X", "w", "😀", "none,W"}

@@ -377,6 +377,8 @@ RULES = [
     ("casing.radial_clearance", ["20 um", "1e-3 um"], "casing.radial_clearance[1]",
      "x the normal module"),
     ("casing.lateral_clearance", "10 m", "casing.lateral_clearance", "x the normal module"),
+    ("gears.facewidth", "1e180 mm", "gears.facewidth", "must be in [0.5, 100] x the normal module"),
+    ("gears.facewidth", "0.1 mm", "gears.facewidth", "got 0.1 mm"),
     ("dynamics.density", "1e9 kg/m^3", "dynamics.density", "[1000 kg/m^3, 25000 kg/m^3]"),
     ("dynamics.mesh_stiffness", "1e30 N/m", "dynamics.mesh_stiffness", "[0.1 N/um, 100000 N/um]"),
     ("dynamics.masses", ["1 kg", "1e-9 kg"], "dynamics.masses[1]", "[0.0001 kg, 10000 kg]"),

@@ -185,6 +185,8 @@ MAX_SPEED = 30000 * 2 * math.pi / 60
 MAX_PRESSURE = 2000e5
 #: clearances and groove depths relative to the normal module [-]
 CLEARANCE_PER_MODULE = (1e-5, 0.5)
+#: face width relative to the normal module [-] (gear pumps: about 3 to 30)
+FACEWIDTH_PER_MODULE = (0.5, 100.0)
 GROOVE_DEPTH_PER_MODULE = 20.0
 _PlainNumber = Annotated[float, BeforeValidator(_plain_number)]
 _Count = Annotated[int, BeforeValidator(_whole_number)]
@@ -275,7 +277,8 @@ class GearsInput(_Section):
         float, _quantity("rad"),
         _within(0.0, 45 * _DEG, low_inclusive=True, unit="rad", display_unit="deg"),
     ] = Field(0.0, description="Helix angle beta [rad]; in [0, 45 deg); 0 = spur gears.")
-    facewidth: _PositiveLength = Field(description="Face width b (axial length) [m]; > 0.")
+    facewidth: _PositiveLength = Field(description="Face width b (axial length) [m]; in "
+                                                   "[0.5, 100] x normal_module.")
     profile_shift: Annotated[tuple[_PlainNumber, _PlainNumber], _pair(False)] = Field(
         (0.0, 0.0), description="Profile shift coefficients x (driving, driven) [-].")
     addendum_coefficient: Annotated[_PlainNumber, _within(0.0)] = Field(
@@ -551,6 +554,12 @@ class PumpInput(_Section):
         """Clearances, groove depths and groove outlines on the scale of the gears (a value
         metres away from a millimetre gear is a typing error, not a design)."""
         module = self.gears.normal_module
+        low, high = FACEWIDTH_PER_MODULE
+        if not low * module <= self.gears.facewidth <= high * module:
+            raise RuleViolation(
+                f"must be in [{low:g}, {high:g}] x the normal module, i.e. [{low * module * 1e3:.4g}, "
+                f"{high * module * 1e3:.4g}] mm; got {self.gears.facewidth * 1e3:.6g} mm",
+                "gears", "facewidth")
         low, high = CLEARANCE_PER_MODULE
         for g, c in enumerate(self.casing.radial_clearance):
             _relative_rule(c, module, low, high, "casing", "radial_clearance", g)
