@@ -39,6 +39,7 @@ def refusal(capsys, *argv) -> str:
     (("dynamics", CH2, "--speeds", "", "--pressures", "20bar"), "--speeds = \"\": is empty"),
     (("dynamics", CH2, "--speeds", "3000", "--pressures", "10,,20bar"), "empty item"),
     (("dynamics", CH2, "--speeds", "1000:2000:100000000"), "at most 5000"),
+    (("dynamics", CH2, "--speeds", "1000:2000:5001"), "asks for 5001 speeds; at most 5000"),
     (("dynamics", CH2, "--speeds", "1000:2000:5000", "--pressures",
       ",".join(str(p) for p in range(2, 12)) + "bar"), "at most 20000"),
     (("check", CH3, "--set", 'casing.radial_clearance="1e30 um"'), "casing.radial_clearance[0]"),
@@ -121,3 +122,11 @@ def test_max_time_refuses_a_long_sweep(capsys):
     line = refusal(capsys, "dynamics", CH2, "--speeds", "1000:6000:60", "--pressures", "20bar",
                    "--max-time", "0.001")
     assert line.startswith('error: --max-time = "0.001 s"')
+
+
+@pytest.mark.parametrize("depth", [40, 3000])
+def test_a_pump_file_nested_too_deep_is_refused(capsys, tmp_path, depth):
+    deep = tmp_path / "deep.toml"
+    deep.write_text("x = " + "[" * depth + "1" + "]" * depth + "\n" + CH2.read_text())
+    line = refusal(capsys, "check", deep)
+    assert line.startswith(f'error: FILE = "{deep}": nests arrays or tables deeper than 16')
