@@ -11,8 +11,7 @@ Layers (imports point downwards only)::
 Everything below ``config`` works in SI units on plain floats and numpy arrays.
 """
 
-__version__ = "0.1.0"
-
+from gearpump._version import __version__  # noqa: F401  (the one place: _version.py)
 from gearpump.jit_cache import ensure_numba_cache as _ensure_numba_cache  # noqa: E402
 
 _ensure_numba_cache()
