@@ -10,7 +10,7 @@ DEMO_PUMPS = ("ch2_table1.toml", "ch3_table6.toml")
 
 
 def example_path(name: str) -> Path:
-    """Path of a shipped example pump file (package data, mirrored in ``examples/``)."""
+    """Path of a shipped example pump file: package data, a real copy of ``examples/`` (the source)."""
     from importlib import resources
 
     return Path(str(resources.files("gearpump") / "data" / "examples" / name))
