@@ -8,7 +8,8 @@ site folder, so the editable-install hook of the development environment is not 
 there: the ``gearpump`` imported is the installed wheel, which the test checks.
 
 ``gearpump demo`` itself is not run: a fresh install compiles the numba kernels and builds the
-LP tables (over a minute on two cores; about 50 s even with warm caches). The same shipped
+LP tables, 63 s from this wheel on two shared cores (56 s even at a 1 deg step; 49 s in the
+development tree with warm numba caches), more than this test's budget. The same shipped
 files and the same lookup (:func:`gearpump.cli.demo.example_path`) are exercised instead by
 ``geometry`` on the shipped Table 6 pump, ``fit-drag`` on the shipped CSV and Table 1 pump, and a
 short Python session; their outputs must equal the source tree's for the same inputs.
