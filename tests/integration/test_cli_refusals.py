@@ -40,6 +40,8 @@ def refusal(capsys, *argv) -> str:
     (("dynamics", CH2, "--speeds", "3000", "--pressures", "10,,20bar"), "empty item"),
     (("dynamics", CH2, "--speeds", "1000:2000:100000000"), "at most 5000"),
     (("dynamics", CH2, "--speeds", "1000:2000:5001"), "asks for 5001 speeds; at most 5000"),
+    (("dynamics", CH2, "--speeds", "1e-300:1e-300:1"), "must lie in [1, 30000] rpm"),
+    (("dynamics", CH2, "--speeds", "2000:40000:3"), "must lie in [1, 30000] rpm"),
     (("dynamics", CH2, "--speeds", "1000:2000:5000", "--pressures",
       ",".join(str(p) for p in range(2, 12)) + "bar"), "at most 20000"),
     (("check", CH3, "--set", 'casing.radial_clearance="1e30 um"'), "casing.radial_clearance[0]"),

@@ -41,8 +41,8 @@ def parse_speeds(text: str) -> np.ndarray:
         raise InputError("--speeds", text, f"asks for {count} speeds; at most {MAX_SPEEDS} per sweep")
     if count == 1 and stop != start:
         raise InputError("--speeds", text, "one point needs start = stop (e.g. 3000:3000:1)")
-    if stop > 30000:
-        raise InputError("--speeds", text, "speeds must be at most 30000 rpm")
+    if start < 1 or stop > 30000:
+        raise InputError("--speeds", text, "speeds must lie in [1, 30000] rpm")
     return np.linspace(start, stop, count)
 
 
