@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-import math
-
 from gearpump.cli.common import print_json
-from gearpump.errors import InputError
 
 _OPTIONS = (("diameter", "m", "journal diameter D, e.g. \"20 mm\""),
             ("length", "m", "bearing length L, e.g. \"20 mm\""),
@@ -13,13 +10,6 @@ _OPTIONS = (("diameter", "m", "journal diameter D, e.g. \"20 mm\""),
             ("viscosity", "Pa*s", "dynamic viscosity mu, e.g. \"18 mPa*s\""),
             ("speed", "rad/s", "journal speed, e.g. \"3000 rpm\""),
             ("load", "N", "steady load W, e.g. \"2 kN\""))
-
-
-#: plausible ranges of the SI inputs (low, high, as shown in the message)
-_BOUNDS = {"diameter": (1e-3, 2.0, "[1 mm, 2 m]"),
-           "viscosity": (1e-4, 100.0, "[0.1, 1e5] mPa*s"),
-           "speed": (2 * math.pi / 60, 30000 * 2 * math.pi / 60, "[1, 30000] rpm"),
-           "load": (0.0, 1e8, "(0, 100] MN")}
 
 
 def register(subparsers):
@@ -33,38 +23,15 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from gearpump.bearings.journal import JournalBearing, solve_bearing
+    from gearpump.api import solve_journal_bearing
     from gearpump.config.units import parse_quantity
 
-    values = {}
-    for name, unit, _text in _OPTIONS:
-        key = "--" + name.replace("_", "-")
-        value = parse_quantity(key, getattr(args, name), unit)
-        if not (math.isfinite(value) and value > 0):
-            raise InputError(key, getattr(args, name), "must be > 0")
-        values[name] = value
-    for name, (low, high, shown) in _BOUNDS.items():
-        if not low <= values[name] <= high:
-            raise InputError("--" + name.replace("_", "-"), getattr(args, name), f"must lie in {shown}")
-    if values["radial_clearance"] >= 0.05 * values["diameter"]:
-        raise InputError("--radial-clearance", args.radial_clearance,
-                         "must be below 5 % of the diameter (a thin film)")
-    if values["radial_clearance"] < 1e-5 * values["diameter"]:
-        raise InputError("--radial-clearance", args.radial_clearance,
-                         "must be at least 1e-5 x the diameter")
-    ratio = values["length"] / values["diameter"]
-    if not 0.05 <= ratio <= 5.0:
-        raise InputError("--length", args.length, f"L/D = {ratio:.4g} must lie in [0.05, 5] (the "
-                         "range of the Reynolds solver and of its corrected closed forms)")
-    bearing = JournalBearing(values["diameter"], values["length"], values["radial_clearance"],
-                             values["viscosity"])
-    try:
-        result = solve_bearing(bearing, values["speed"], values["load"])
-    except ValueError:
-        raise InputError("--load", args.load, "is too high for this bearing: the film would "
-                         "need an eccentricity ratio above 0.985; raise the speed, the size "
-                         "or the viscosity") from None
-    d = result.to_dict()
+    keys = {name: "--" + name.replace("_", "-") for name, _unit, _text in _OPTIONS}
+    shown = {name: getattr(args, name) for name in keys}
+    values = {name: parse_quantity(keys[name], shown[name], unit) for name, unit, _ in _OPTIONS}
+    result = solve_journal_bearing(values, shown, keys)
+    bearing = result.bearing
+    d = result.summary()
     if args.json:
         print_json(d)
         return 0

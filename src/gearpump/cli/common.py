@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import sys
@@ -20,9 +21,9 @@ def add_pump_arguments(parser, file_required: bool = True):
 
 
 def load_pump(path, overrides):
-    from gearpump.config import load_pump_file
+    from gearpump.api import load_pump as load
 
-    return load_pump_file(path, overrides=overrides)
+    return load(path, overrides=overrides)
 
 
 def _finite(obj, key="result"):
@@ -80,6 +81,18 @@ def checked_outputs_then_pump(args, pump_path):
     check_output_path("--out", out)
     check_output_path("--plot", plot)
     return load_pump(pump_path, args.overrides)
+
+
+@contextlib.contextmanager
+def flag_names(**flags):
+    """Re-raise a refusal of the Python API under the CLI's names: ``flag_names(speeds_rpm=
+    "--speeds")`` turns ``speeds_rpm = ...: rule`` into ``--speeds = ...: rule``."""
+    try:
+        yield
+    except InputError as exc:
+        if exc.key in flags:
+            raise type(exc)(flags[exc.key], exc.value, exc.rule) from None
+        raise
 
 
 def show_progress() -> bool:

@@ -23,23 +23,22 @@ def _dynamics_section(out: Path, overrides) -> list[str]:
     """Short Chapter 2 speed sweep of the Table 1 pump: modes, Campbell, mesh and bearing RMS."""
     import numpy as np
 
-    from gearpump.config import load_pump_file
+    from gearpump.api import load_pump, run_dynamics, run_modal
     from gearpump.plotting import save_figure
-    from gearpump.studies.dynamics import run_modal, run_sweep
 
-    pump = load_pump_file(example_path(DEMO_DYNAMICS_PUMP), overrides=overrides)
+    pump = load_pump(example_path(DEMO_DYNAMICS_PUMP), overrides=overrides)
     speeds = np.linspace(500, 6000, 23)
     pressures = pump.operating.inlet_pressure + np.array([10e5, 20e5, 30e5, 40e5])
-    sweep = run_sweep(pump, speeds, pressures, progress=show_progress())
+    sweep = run_dynamics(pump, speeds, pressures, progress=show_progress())
     files = [sweep.save(out / "ch2_dynamics_sweep.nc")]
     modal = run_modal(pump, speeds_rpm=speeds)
     files.append(modal.save_json(out / "ch2_modal.json"))
     from gearpump.results.dynamics import plot_trap_comparison
 
-    cases = {"none": run_sweep(pump, speeds, pressures[1:2], trap="none")}
+    cases = {"none": run_dynamics(pump, speeds, pressures[1:2], trap="none")}
     for name in sorted(pump.dynamics.trap_cases):
-        cases[name] = run_sweep(pump, speeds, pressures[1:2], trap=name)
-    figures = list(zip(sweep.plot(), ("ch2_mesh_force_rms.png", "ch2_bearing_force_rms.png")))
+        cases[name] = run_dynamics(pump, speeds, pressures[1:2], trap=name)
+    figures = list(zip(sweep.figures(), ("ch2_mesh_force_rms.png", "ch2_bearing_force_rms.png")))
     figures.append((plot_trap_comparison(cases), "ch2_trap_cases.png"))
     figures += [(modal.plot_modes(), "ch2_mode_shapes.png"), (modal.plot_campbell(), "ch2_campbell.png")]
     for fig, name in figures:
@@ -62,14 +61,13 @@ DEMO_LP_PUMP = "ch3_table6.toml"
 
 def _lp_section(out: Path, overrides) -> list[str]:
     """One LP operating point of the Table 6 pump: pressures, efficiency, ripple."""
-    from gearpump.config import load_pump_file
-    from gearpump.studies.lp import run_lp
+    from gearpump.api import load_pump, run_lp
 
-    pump = load_pump_file(example_path(DEMO_LP_PUMP), overrides=overrides)
+    pump = load_pump(example_path(DEMO_LP_PUMP), overrides=overrides)
     result = run_lp(pump, progress=show_progress())
     files = [result.save(out / "ch3_lp.nc")]
-    files += result.plot(out / "ch3_lp_pressures.png")
-    d = result.to_dict()
+    files += result.plot_files(out / "ch3_lp_pressures.png")
+    d = result.summary()
     print(f"{pump.pump.name}: LP model eta_v {d['volumetric_efficiency']:.4f} in "
           f"{d['wall_time_s']:.2f} s")
     lines = [f"## LP fluid model: {pump.pump.name}", "",
@@ -96,10 +94,9 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from gearpump.config import load_pump_file
+    from gearpump.api import load_pump, run_geometry
     from gearpump.errors import InputError
     from gearpump.results.io import write_text_atomic
-    from gearpump.studies.geometry import run_geometry
 
     out = Path(args.out)
     if out.exists() and not out.is_dir():
@@ -110,13 +107,13 @@ def run(args) -> int:
         raise InputError("--out", str(out), f"cannot create the report folder: {exc.strerror}") from None
     lines = ["# gearpump demo report", ""]
     for name in DEMO_PUMPS:
-        pump = load_pump_file(example_path(name), overrides=args.overrides)
+        pump = load_pump(example_path(name), overrides=args.overrides)
         stem = Path(name).stem
         result = run_geometry(pump, progress=show_progress())
         files = [result.save(out / f"{stem}_kinematics.nc"),
                  result.save_json(out / f"{stem}_geometry.json")]
-        files += result.plot(out / f"{stem}_gear_pair.png")
-        d = result.to_dict()
+        files += result.plot_files(out / f"{stem}_gear_pair.png")
+        d = result.summary()
         lines += [f"## {pump.pump.name} ({name})", "",
                   f"- displacement (tooth-space volumes): {d['displacement_m3_per_rev'] * 1e6:.6f} cm³/rev",
                   f"- displacement (closed form): "

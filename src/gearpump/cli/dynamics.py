@@ -5,18 +5,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from gearpump.api import MAX_POINTS, MAX_PRESSURES, MAX_SPEEDS  # noqa: F401 (public here too)
 from gearpump.cli.common import (
     add_pump_arguments,
     checked_outputs_then_pump,
+    flag_names,
     print_json_with_files,
     show_progress,
 )
 from gearpump.errors import InputError
-
-#: most speeds, outlet pressures and operating points one sweep may ask for [-]
-MAX_SPEEDS = 5000
-MAX_PRESSURES = 200
-MAX_POINTS = 20000
 
 _SPEEDS_FORM = "must be start:stop:count in rpm (e.g. 500:6000:56) or one speed (e.g. 3000)"
 
@@ -97,23 +94,25 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from gearpump.studies.dynamics import run_sweep
+    from gearpump.api import run_dynamics
 
     pump = checked_outputs_then_pump(args, args.file)
     op = pump.operating
     given_speeds, given_pressures = args.speeds is not None, args.pressures is not None
-    speeds = parse_speeds(args.speeds) if given_speeds else np.array([op.speed * 60 / (2 * np.pi)])
+    speeds = parse_speeds(args.speeds) if given_speeds else None
     pressures = parse_pressures(args.pressures) if given_pressures else np.array([op.outlet_pressure])
-    if speeds.size * pressures.size > MAX_POINTS:
+    n_speeds = speeds.size if given_speeds else 1
+    if n_speeds * pressures.size > MAX_POINTS:
         raise InputError("--speeds", args.speeds, f"with {pressures.size} pressures makes "
-                         f"{speeds.size * pressures.size} points; at most {MAX_POINTS} per sweep")
+                         f"{n_speeds * pressures.size} points; at most {MAX_POINTS} per sweep")
     if np.any(pressures <= pump.operating.inlet_pressure):
         shown = args.pressures if args.pressures else f"{op.outlet_pressure / 1e5:.6g} bar (pump file)"
         raise InputError("--pressures", shown, "outlet pressures (absolute) must exceed the inlet "
                          f"pressure {pump.operating.inlet_pressure / 1e5:.5g} bar")
-    result = run_sweep(pump, speeds, pressures, trap=args.trap,
-                       progress=show_progress() and not args.json,
-                       speed_key="--speeds" if given_speeds else "operating.speed")
+    with flag_names(speeds_rpm="--speeds", outlet_pressures_pa="--pressures", trap="--trap"):
+        result = run_dynamics(pump, speeds_rpm=speeds,
+                              outlet_pressures_pa=pressures if given_pressures else None,
+                              trap=args.trap, progress=show_progress() and not args.json)
     written = []
     if args.out:
         written.append(result.save(args.out))
@@ -142,4 +141,4 @@ def _plot(result, path):
 
     path = Path(path)
     names = [path, path.with_name(path.stem + "_bearings" + path.suffix)]
-    return [save_figure(fig, name) for fig, name in zip(result.plot(), names)]
+    return [save_figure(fig, name) for fig, name in zip(result.figures(), names)]

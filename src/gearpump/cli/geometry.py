@@ -23,7 +23,7 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from gearpump.studies.geometry import run_geometry
+    from gearpump.api import run_geometry
 
     pump = checked_outputs_then_pump(args, args.file)
     result = run_geometry(pump, progress=show_progress() and not args.json)
@@ -31,11 +31,10 @@ def run(args) -> int:
     if args.out:
         written.append(result.save(args.out))
     if args.plot:
-        written.extend(result.plot(args.plot))
+        written.extend(result.plot_files(args.plot))
     if args.json:
-        data = result.to_dict()
-        return print_json_with_files(data, written)
-    d = result.to_dict()
+        return print_json_with_files(result.summary(), written)
+    d = result.summary()
     print(f"{pump.pump.name}")
     print(f"  displacement (tooth-space volumes) {d['displacement_m3_per_rev'] * 1e6:.6f} cm^3/rev")
     print(f"  displacement (closed form)         "

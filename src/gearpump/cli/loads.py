@@ -24,24 +24,18 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from gearpump.lp.loads import gear_loads
-    from gearpump.results.loads import LoadsResult
-    from gearpump.studies.geometry import gear_pair_from_input
-    from gearpump.studies.lp import solve_lp
+    from gearpump.api import LOAD_METHODS, run_loads, run_lp
 
     pump = checked_outputs_then_pump(args, args.file)
-    sol = solve_lp(pump, progress=show_progress() and not args.json)
-    pair = gear_pair_from_input(pump.gears)
-    eta = pump.lp.hydromechanical_efficiency
-    result = LoadsResult.from_loads(gear_loads(sol, pair, args.method, eta), sol, pair, pump)
+    lp = run_lp(pump, progress=show_progress() and not args.json)
+    result = run_loads(lp, method=args.method)
     written = []
     if args.out:
         written.append(result.save(args.out))
     if args.plot:
-        others = [LoadsResult.from_loads(gear_loads(sol, pair, m, eta), sol, pair, pump)
-                  for m in ("CM", "PM1", "PM2") if m != args.method]
-        written.extend(result.plot(args.plot, others=tuple(others)))
-    d = result.to_dict()
+        others = [run_loads(lp, method=m) for m in LOAD_METHODS if m != args.method]
+        written.extend(result.plot_files(args.plot, others=tuple(others)))
+    d = result.summary()
     if args.json:
         return print_json_with_files(d, written)
     print(f"{pump.pump.name}: pressure loads ({d['method']})")

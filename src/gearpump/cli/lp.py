@@ -29,8 +29,8 @@ def register(subparsers):
 
 
 def run(args) -> int:
+    from gearpump.api import run_lp, run_micromotion
     from gearpump.results.lp import run_summary_lines
-    from gearpump.studies.lp import run_lp
 
     pump = checked_outputs_then_pump(args, args.file)
     if show_progress() and not args.json:
@@ -40,10 +40,8 @@ def run(args) -> int:
         print(f"LP budget: at most {b['max_cycles']} mesh cycles of {b['table_frames']} "
               f"frames, {b['max_newton_iterations']:.3g} Newton iterations", file=sys.stderr)
     if args.micromotion:
-        from gearpump.studies.micromotion import run_micromotion
-
         result = run_micromotion(pump, progress=show_progress() and not args.json,
-                                 use_cache=not args.no_cache).result
+                                 use_cache=not args.no_cache)
     else:
         result = run_lp(pump, progress=show_progress() and not args.json,
                         use_cache=not args.no_cache)
@@ -51,9 +49,9 @@ def run(args) -> int:
     if args.out:
         written.append(result.save(args.out))
     if args.plot:
-        written.extend(result.plot(args.plot))
+        written.extend(result.plot_files(args.plot))
     if args.json:
-        return print_json_with_files(result.to_dict(), written)
+        return print_json_with_files(result.summary(), written)
     print(pump.pump.name)
     for line in run_summary_lines(result):
         print(line)

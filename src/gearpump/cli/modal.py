@@ -17,8 +17,8 @@ def register(subparsers):
 def run(args) -> int:
     from pathlib import Path
 
+    from gearpump.api import run_modal
     from gearpump.plotting import save_figure
-    from gearpump.studies.dynamics import run_modal
 
     pump = checked_outputs_then_pump(args, args.file)
     result = run_modal(pump)
@@ -30,7 +30,7 @@ def run(args) -> int:
         second = path.with_name(path.stem + "_campbell" + path.suffix)
         written.append(save_figure(result.plot_modes(), path))
         written.append(save_figure(result.plot_campbell(), second))
-    d = result.to_dict()
+    d = result.summary()
     if args.json:
         return print_json_with_files(d, written)
     print(f"{d['pump']}: bearing load angles {d['bearing_load_angle_deg'][0]:.1f} / "

@@ -24,18 +24,17 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from gearpump.studies.validation import pumps_for_rows, read_tests, run_validation
+    from gearpump.api import run_validation
 
     pump = checked_outputs_then_pump(args, args.file)
-    pumps_for_rows(pump, read_tests(args.tests), args.tests)   # refuse a bad table before any work
-    result = run_validation(pump, args.tests, micromotion=args.micromotion,
+    result = run_validation(pump, args.tests, micromotion=args.micromotion, workers=None,
                             progress=show_progress() and not args.json)
     written = []
     if args.out:
         written.append(result.save(args.out))
     if args.plot:
-        written.extend(result.plot(args.plot))
-    d = result.to_dict()
+        written.extend(result.plot_files(args.plot))
+    d = result.summary()
     if args.json:
         return print_json_with_files(d, written)
     print(f"{pump.pump.name}: {d['tests']} tests")

@@ -335,7 +335,7 @@ class ReliefGroovesInput(_Section):
             return data  # the kind itself is reported by the field validation
         other = "polygon" if kind == "rectangular" else "rectangular"
         for key in cls._KIND_KEYS[other]:
-            if key in data:
+            if data.get(key) is not None:   # None: the unset value of model_dump()
                 raise RuleViolation(f"only allowed with kind = \"{other}\"", key)
         for key in cls._REQUIRED[kind]:
             if key not in data:
@@ -542,6 +542,25 @@ class PumpInput(_Section):
     bearings: BearingsInput | None = Field(
         None, description="Journal bearings (needed for the gear micromotion).")
     source: str = Field("<dict>", description='Pump-file path, or "<dict>".')
+
+    def replace(self, updates: "dict[str, object]") -> "PumpInput":
+        """A validated, frozen copy with dotted keys changed.
+
+        Parameters
+        ----------
+        updates : dict
+            ``{"operating.speed": "1500 rpm", "casing.radial_clearance": "30 um"}``: a string
+            with a unit goes through the pump-file unit parser, a plain number is taken as the
+            key's SI unit (as in Python construction of the schema).
+
+        Raises
+        ------
+        InputError
+            The same one-line refusal as ``--set`` (the dotted key, the value, the rule).
+        """
+        from gearpump.config.loader import replace_si
+
+        return replace_si(self, updates)
 
     @classmethod
     def _prepare(cls, data: dict, info: ValidationInfo) -> dict:

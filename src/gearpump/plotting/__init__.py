@@ -1,23 +1,34 @@
-"""Matplotlib figures (PNG/SVG). Headless: the Agg backend is selected on import."""
+"""Matplotlib figures (PNG/SVG/PDF) built as :class:`matplotlib.figure.Figure` objects.
+
+No pyplot and no backend is touched: a ``Figure`` renders itself with its own canvas, so
+importing gearpump never changes ``matplotlib.get_backend()`` (a notebook keeps its inline
+figures), and the figures returned by ``result.plot()`` display in Jupyter as they are.
+"""
 
 from pathlib import Path
 
-import matplotlib
 
-matplotlib.use("Agg")
+def new_figure(nrows: int = 1, ncols: int = 1, figsize=(8, 5), **subplot_kw):
+    """A fresh ``Figure`` and its axes (``Figure.subplots``; no pyplot, no backend)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(nrows, ncols, **subplot_kw)
+
+
+def figure_for(ax, figsize=(8, 5)):
+    """The figure and axes to draw one panel on: ``ax``'s own, or a fresh figure."""
+    if ax is None:
+        return new_figure(figsize=figsize)
+    return ax.figure, ax
 
 
 def save_figure(fig, path, dpi: int = 150) -> Path:
     """Write ``fig`` atomically to ``path`` (format from the suffix; rendered in memory, see
-    :mod:`gearpump.results.io`) and close it."""
-    import matplotlib.pyplot as plt
-
+    :mod:`gearpump.results.io`)."""
     from gearpump.results.io import write_atomic
 
     path = Path(path)
-    try:
-        write_atomic(path, lambda buffer: fig.savefig(buffer, dpi=dpi,
-                                                      format=path.suffix.lstrip(".")))
-    finally:
-        plt.close(fig)
+    write_atomic(path, lambda buffer: fig.savefig(buffer, dpi=dpi,
+                                                  format=path.suffix.lstrip(".")))
     return path

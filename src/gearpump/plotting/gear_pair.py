@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import math
 
-import matplotlib.pyplot as plt
 import numpy as np
 
-import gearpump.plotting  # noqa: F401  (Agg backend)
 from gearpump.geometry.gear_pair import GearPair
 from gearpump.geometry.outline import gear_outline
 from gearpump.kinematics.mesh_frame import build_templates, contact_points
+from gearpump.plotting import new_figure
 
 
 def _circle(ax, centre, radius, **kw):
@@ -22,7 +21,7 @@ def plot_gear_pair(pair: GearPair, theta1: float = 0.0, bore_clearance=(0.0, 0.0
     """Both gears at driving-gear angle ``theta1`` [rad], circles, line of action T1-T2 with
     A, B, P, C, D and the current contact points. Lengths are drawn in mm."""
     if ax is None:
-        fig, ax = plt.subplots(figsize=(9, 6))
+        fig, ax = new_figure(figsize=(9, 6))
     else:
         fig = ax.figure
     tpl = build_templates(pair)
@@ -65,7 +64,7 @@ def plot_mesh_zoom(pair: GearPair, theta1: float = 0.0, ax=None):
     from gearpump.kinematics.mesh_frame import frame_regions
 
     if ax is None:
-        fig, ax = plt.subplots(figsize=(6, 6))
+        fig, ax = new_figure(figsize=(6, 6))
     else:
         fig = ax.figure
     tpl = build_templates(pair)

@@ -12,13 +12,16 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from gearpump.results.io import write_netcdf_atomic, write_text_atomic
+from gearpump.results.io import write_text_atomic
+from gearpump.results.protocol import DatasetResult, Result
 
 DOF_LABELS = ("x1", "y1", "theta1", "x2", "y2", "theta2")
 
 
 @dataclass(frozen=True)
-class ModalResult:
+class ModalResult(Result):
+    """Natural frequencies, mode shapes and mesh participation (``gearpump modal``)."""
+
     pump_name: str
     frequencies: np.ndarray      # [Hz], ascending
     shapes: np.ndarray           # (6 dof, 6 modes), max |.| = 1
@@ -31,7 +34,7 @@ class ModalResult:
     base_radii: tuple = (1.0, 1.0)    # [m], to draw rotations as arc lengths
     flags: dict = None                # complex / non-positive eigenvalues
 
-    def to_dict(self) -> dict:
+    def _summary(self) -> dict:
         return {
             "pump": self.pump_name,
             "natural_frequencies_hz": self.frequencies.tolist(),
@@ -45,9 +48,9 @@ class ModalResult:
         }
 
     def save_json(self, path) -> Path:
-        return write_text_atomic(path, json.dumps(self.to_dict(), indent=2) + "\n")
+        return write_text_atomic(path, json.dumps(self.summary(), indent=2) + "\n")
 
-    def dataset(self) -> xr.Dataset:
+    def _dataset(self) -> xr.Dataset:
         return xr.Dataset(
             {"natural_frequency": ("mode", self.frequencies, {"units": "Hz"}),
              "mode_shape": (("dof", "mode"), self.shapes, {"units": "1", "long_name": "normalised"}),
@@ -57,16 +60,17 @@ class ModalResult:
                     "speed": ("speed", self.campbell_speeds_rpm, {"units": "rpm"})},
             attrs={"pump": self.pump_name})
 
-    def save(self, path) -> Path:
-        ds = self.dataset()
-        return write_netcdf_atomic(path, ds)
+    def _figure(self, **kw):
+        return self.plot_modes()
+
+    def _draw(self, ax, **kw) -> None:
+        self.plot_campbell(ax=ax, **kw)
 
     def plot_modes(self):
-        import matplotlib.pyplot as plt
+        from gearpump.plotting import new_figure
 
-        import gearpump.plotting  # noqa: F401
 
-        fig, axes = plt.subplots(2, 3, figsize=(12, 7))
+        fig, axes = new_figure(2, 3, figsize=(12, 7))
         t = np.linspace(0, 2 * np.pi, 181)
         r1, r2 = self.base_radii
         for i, ax in enumerate(axes.flat):
@@ -88,12 +92,11 @@ class ModalResult:
         fig.tight_layout()
         return fig
 
-    def plot_campbell(self, harmonics=5):
-        import matplotlib.pyplot as plt
+    def plot_campbell(self, harmonics=5, ax=None):
+        """Campbell diagram: mesh harmonics 1..``harmonics`` against the natural frequencies."""
+        from gearpump.plotting import figure_for
 
-        import gearpump.plotting  # noqa: F401
-
-        fig, ax = plt.subplots(figsize=(8, 5.5))
+        fig, ax = figure_for(ax, figsize=(8, 5.5))
         n = self.campbell_speeds_rpm
         for m in range(6):
             ax.plot(n, self.campbell_frequencies[:, m], color="k", lw=1)
@@ -117,21 +120,13 @@ class ModalResult:
         return fig
 
 
-class SweepResult:
+class SweepResult(DatasetResult):
     """Forced response over speed x outlet pressure (xarray Dataset, units in attrs)."""
 
     def __init__(self, dataset: xr.Dataset):
         self.dataset = dataset
 
-    def save(self, path) -> Path:
-        return write_netcdf_atomic(path, self.dataset)
-
-    @classmethod
-    def load(cls, path) -> SweepResult:
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            return cls(ds.load())
-
-    def summary(self) -> dict:
+    def _summary(self) -> dict:
         ds = self.dataset
         rpm = 2 * np.pi / 60
         return {
@@ -167,16 +162,13 @@ class SweepResult:
                     out.append((h, m + 1, float(n[i] + f0 * (n[i + 1] - n[i]))))
         return out
 
-    def plot(self):
-        """Figures like thesis Figs 9/13 (mesh force) and 10/14 (bearing forces)."""
-        import matplotlib.pyplot as plt
+    def _figure(self, **kw):
+        return self.figures()[0]
 
-        import gearpump.plotting  # noqa: F401
-
+    def _draw(self, ax, **kw) -> None:
+        """Mesh-force RMS against speed, one line per outlet pressure (thesis Figs 9/13)."""
         ds = self.dataset
         n = ds["speed"].values
-        figs = []
-        fig, ax = plt.subplots(figsize=(8, 5))
         for i, p in enumerate(ds["outlet_pressure"].values):
             ax.plot(n, ds["mesh_force_rms"].values[i], label=f"{p / 1e5:.3g} bar")
         ymax = float(np.nanmax(ds["mesh_force_rms"].values))
@@ -188,8 +180,17 @@ class SweepResult:
         ax.set_title(f"{ds.attrs['pump']}: trapped pressure {ds.attrs['trapped_pressure']}")
         ax.legend(fontsize=8)
         ax.grid(True, alpha=0.3)
-        figs.append(fig)
-        fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+
+    def figures(self) -> list:
+        """Figures like thesis Figs 9/13 (mesh force) and 10/14 (bearing forces)."""
+        from gearpump.plotting import new_figure
+
+        ds = self.dataset
+        n = ds["speed"].values
+        fig, ax = new_figure(figsize=(8, 5))
+        self._draw(ax)
+        figs = [fig]
+        fig, axes = new_figure(2, 2, figsize=(10, 7), sharex=True)
         for g in range(2):
             for d, name in enumerate(("LOA", "OLOA")):
                 ax = axes[g, d]
@@ -210,11 +211,9 @@ class SweepResult:
 def plot_trap_comparison(sweeps: dict, pressure_index: int = 0):
     """Mesh-force and LOA bearing-force RMS against speed for several trapped-pressure cases
     (thesis Figs 13-14); ``sweeps`` maps a case name to a :class:`SweepResult`."""
-    import matplotlib.pyplot as plt
+    from gearpump.plotting import new_figure
 
-    import gearpump.plotting  # noqa: F401
-
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
+    fig, axes = new_figure(1, 3, figsize=(13, 4.2))
     for name, sweep in sweeps.items():
         ds = sweep.dataset
         n = ds["speed"].values

@@ -12,8 +12,9 @@ from pathlib import Path
 
 import xarray as xr
 
-from gearpump.results.io import write_netcdf_atomic, write_text_atomic
+from gearpump.results.io import write_text_atomic
 from gearpump.results.kinematics import KinematicsResult
+from gearpump.results.protocol import Result
 
 #: JSON keys that ``gearpump geometry --json`` always prints (public interface, issue #2)
 REQUIRED_JSON_KEYS = (
@@ -26,13 +27,15 @@ REQUIRED_JSON_KEYS = (
 
 
 @dataclass(frozen=True)
-class GeometryResult:
+class GeometryResult(Result):
+    """Gear pair, kinematics and warnings of one pump (``gearpump geometry``)."""
+
     pump: object
     pair: object
     kinematics: KinematicsResult
     warnings: tuple[str, ...]
 
-    def to_dict(self) -> dict:
+    def _summary(self) -> dict:
         out = {"pump": self.pump.pump.name, "source": self.pump.source}
         out.update(self.pair.to_dict())
         out.update(self.kinematics.summary())
@@ -42,9 +45,9 @@ class GeometryResult:
         return out
 
     def to_json(self) -> str:
-        return json.dumps(self.to_dict(), indent=2)
+        return json.dumps(self.summary(), indent=2)
 
-    def dataset(self) -> xr.Dataset:
+    def _dataset(self) -> xr.Dataset:
         ds = self.kinematics.dataset.copy()
         for k, v in self.pair.to_dict().items():
             if isinstance(v, dict):
@@ -55,11 +58,6 @@ class GeometryResult:
         ds.attrs["pump"] = self.pump.pump.name
         return ds
 
-    def save(self, path) -> Path:
-        """NetCDF with the kinematics and the pair's scalars (atomic)."""
-        ds = self.dataset()
-        return write_netcdf_atomic(path, ds)
-
     def save_json(self, path) -> Path:
         return write_text_atomic(path, self.to_json() + "\n")
 
@@ -68,13 +66,29 @@ class GeometryResult:
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             return ds.load()
 
-    def plot(self, path) -> list[Path]:
+    def plot_files(self, path) -> list[Path]:
         """Write the gear-pair drawing to ``path`` and the kinematics figure beside it
         (``<stem>_kinematics<suffix>``). Returns both paths."""
         from gearpump.plotting import save_figure
-        from gearpump.plotting.gear_pair import plot_gear_pair
 
         path = Path(path)
         second = path.with_name(path.stem + "_kinematics" + path.suffix)
-        fig = plot_gear_pair(self.pair, bore_clearance=self.pump.casing.radial_clearance)
-        return [save_figure(fig, path), save_figure(self.kinematics.plot(), second)]
+        return [save_figure(self._figure(), path), save_figure(self.kinematics.plot(), second)]
+
+    def _draw(self, ax, theta1: float = 0.0, **kw) -> None:
+        """The gear pair at driving-gear angle ``theta1`` [rad] (a loaded result: the
+        kinematic flow, since a file holds no gear outlines)."""
+        from gearpump.plotting.gear_pair import plot_gear_pair
+
+        if self._stored_dataset is not None:
+            KinematicsResult(self._stored_dataset)._draw(ax, **kw)
+            return
+        plot_gear_pair(self.pair, theta1=theta1, bore_clearance=self.pump.casing.radial_clearance,
+                       ax=ax)
+
+    def _figure(self, **kw):
+        from gearpump.plotting import new_figure
+
+        fig, ax = new_figure(figsize=(9, 6))
+        self._draw(ax, **kw)
+        return fig

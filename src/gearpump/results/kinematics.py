@@ -6,17 +6,17 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from gearpump.results.io import write_netcdf_atomic
+from gearpump.results.protocol import DatasetResult
 
 
-class KinematicsResult:
+class KinematicsResult(DatasetResult):
     """Tooth-space volumes, kinematic flow, trapped volume and flank distance vs angle."""
 
     def __init__(self, dataset: xr.Dataset):
         self.dataset = dataset
 
     # --- scalar summary ----------------------------------------------------------------
-    def summary(self) -> dict:
+    def _summary(self) -> dict:
         a = self.dataset.attrs
         keys = ("displacement_m3_per_rev", "displacement_closed_form_m3_per_rev",
                 "displacement_flow_integral_m3_per_rev", "flow_irregularity",
@@ -26,25 +26,26 @@ class KinematicsResult:
                 "angular_step_rad", "axial_slices")
         return {k: a[k] for k in keys}
 
-    # --- persistence -------------------------------------------------------------------
-    def save(self, path):
-        """Write NetCDF (atomically) and return the path."""
-        return write_netcdf_atomic(path, self.dataset)
-
-    @classmethod
-    def load(cls, path) -> KinematicsResult:
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            return cls(ds.load())
-
     # --- figures -----------------------------------------------------------------------
-    def plot(self, axes=None):
+    def _draw(self, ax, **kw) -> None:
+        """Kinematic flow vs driving-gear angle, numerical and closed form."""
+        ds = self.dataset
+        deg = np.degrees(ds["theta"].values)
+        ax.plot(deg, ds["kinematic_flow"].values * 6e4, label="numerical (tooth spaces)", **kw)
+        ax.plot(deg, ds["kinematic_flow_closed_form"].values * 6e4, "--", label="closed form")
+        ax.set_xlabel("driving-gear angle [deg]")
+        ax.set_ylabel("kinematic flow [L/min]")
+        ax.legend(loc="best", fontsize=8)
+        ax.grid(True, alpha=0.3)
+
+    def _figure(self, axes=None):
         """Tooth-space volume, kinematic flow and trapped volume vs driving-gear angle."""
-        import matplotlib.pyplot as plt
+        from gearpump.plotting import new_figure
 
         ds = self.dataset
         deg = np.degrees(ds["theta"].values)
         if axes is None:
-            fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+            fig, axes = new_figure(3, 1, figsize=(8, 8), sharex=True)
         else:
             fig = axes[0].figure
         axes[0].plot(deg, ds["tooth_space_volume_drive"].values[0] * 1e9, label="driving gear, space 0")

@@ -6,10 +6,12 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from gearpump.results.io import write_netcdf_atomic
+from gearpump.results.protocol import DatasetResult
 
 
-class LoadsResult:
+class LoadsResult(DatasetResult):
+    """Pressure force and torque on both gears over a mesh cycle (``gearpump loads``)."""
+
     def __init__(self, dataset: xr.Dataset):
         self.dataset = dataset
 
@@ -61,7 +63,7 @@ class LoadsResult:
         )
         return cls(ds)
 
-    def to_dict(self) -> dict:
+    def _summary(self) -> dict:
         ds = self.dataset
         f = ds["force"].values
         t = ds["torque"].values
@@ -84,20 +86,30 @@ class LoadsResult:
             "mean_force_angle_deg": np.degrees(np.arctan2(f.mean(0)[:, 1], f.mean(0)[:, 0])).tolist(),
         }
 
-    def save(self, path):
-        return write_netcdf_atomic(path, self.dataset)
-
-    @classmethod
-    def load(cls, path) -> LoadsResult:
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            return cls(ds.load())
-
-    def plot(self, path, others=()) -> list:
-        import matplotlib.pyplot as plt
-
+    def plot_files(self, path, others=()) -> list:
+        """Write the figure (``others`` dashed, dotted) to ``path`` (atomic); returns ``[path]``."""
         from gearpump.plotting import save_figure
 
-        fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+        return [save_figure(self._figure(others=others), path)]
+
+    def _draw(self, ax, **kw) -> None:
+        """|F| of both gears over one mesh cycle."""
+        ds = self.dataset
+        deg = np.degrees(ds["theta"].values)
+        for g in (0, 1):
+            ax.plot(deg, ds["force_magnitude"].values[:, g], label=f"gear {g + 1}, "
+                    f"{ds.attrs['method']}", **kw)
+        ax.set_xlabel("driving-gear angle over one mesh cycle [deg]")
+        ax.set_ylabel("|F| [N]")
+        ax.legend(fontsize=7)
+        ax.grid(True, alpha=0.3)
+
+    def _figure(self, others=()):
+        """Force magnitude, direction and torque vs angle; ``others`` (other methods'
+        results) dashed and dotted."""
+        from gearpump.plotting import new_figure
+
+        fig, axes = new_figure(3, 1, figsize=(8, 9), sharex=True)
         for result, style in ((self, "-"),) + tuple(zip(others, ("--", ":"))):
             ds = result.dataset
             deg = np.degrees(ds["theta"].values)
@@ -115,4 +127,4 @@ class LoadsResult:
             ax.legend(fontsize=7)
         fig.suptitle(f"{self.dataset.attrs['pump']}: pressure loads")
         fig.tight_layout()
-        return [save_figure(fig, path)]
+        return fig

@@ -8,18 +8,25 @@ import math
 import numpy as np
 import xarray as xr
 
-from gearpump.results.io import write_netcdf_atomic
+from gearpump.results.protocol import DatasetResult
 
 #: keys of ``gearpump lp --json`` (issue #4 contract; extend, do not rename)
 REQUIRED_JSON_KEYS = ("volumetric_efficiency", "mean_outlet_flow_m3_s", "theoretical_flow_m3_s",
                       "outlet_pressure_ripple_pa", "mass_balance_error", "wall_time_s")
 
 
-class LPResult:
-    """Tooth-space pressures, delivery flow and ripple over the periodic mesh cycle."""
+class LPResult(DatasetResult):
+    """Tooth-space pressures, delivery flow and ripple over the periodic mesh cycle.
 
-    def __init__(self, dataset: xr.Dataset):
+    A result fresh from :func:`gearpump.run_lp` also keeps ``solution`` (the periodic LP
+    state) and ``pump`` (its input), which :func:`gearpump.run_loads` needs; a loaded one
+    holds only its data.
+    """
+
+    def __init__(self, dataset: xr.Dataset, solution=None, pump=None):
         self.dataset = dataset
+        self.solution = solution
+        self.pump = pump
 
     @classmethod
     def from_solution(cls, sol, pump) -> LPResult:
@@ -112,9 +119,9 @@ class LPResult:
             },
             attrs=attrs,
         )
-        return cls(ds)
+        return cls(ds, solution=sol, pump=pump)
 
-    def to_dict(self) -> dict:
+    def _summary(self) -> dict:
         a = self.dataset.attrs
         keys = REQUIRED_JSON_KEYS + (
             "line_pressure_ripple_pa", "mean_outlet_pressure_pa", "converged", "cycles",
@@ -139,23 +146,30 @@ class LPResult:
             out["micromotion_converged"] = bool(a["micromotion_converged"])
         return out
 
-    def save(self, path):
-        return write_netcdf_atomic(path, self.dataset)
-
-    @classmethod
-    def load(cls, path) -> LPResult:
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            return cls(ds.load())
-
-    def plot(self, path) -> list:
-        """Fig. 28-style tooth-space pressures, and the delivery ripple with its spectrum."""
-        import matplotlib.pyplot as plt
-
+    def plot_files(self, path) -> list:
+        """Write :meth:`plot`'s figure to ``path`` (atomic); returns ``[path]``."""
         from gearpump.plotting import save_figure
+
+        return [save_figure(self.plot(), path)]
+
+    def _draw(self, ax, **kw) -> None:
+        """Outlet-chamber and delivery-line pressure over one mesh cycle."""
+        ds = self.dataset
+        deg = np.degrees(ds["theta"].values)
+        ax.plot(deg, ds["outlet_pressure"].values / 1e5, label="outlet chamber", **kw)
+        ax.plot(deg, ds["line_pressure"].values / 1e5, label="delivery line")
+        ax.set_xlabel("driving-gear angle over one mesh cycle [deg]")
+        ax.set_ylabel("pressure [bar]")
+        ax.legend(fontsize=8)
+        ax.grid(True, alpha=0.3)
+
+    def _figure(self, **kw):
+        """Fig. 28-style tooth-space pressures, and the delivery ripple with its spectrum."""
+        from gearpump.plotting import new_figure
 
         ds = self.dataset
         a = ds.attrs
-        fig, axes = plt.subplots(3, 1, figsize=(8, 9))
+        fig, axes = new_figure(3, 1, figsize=(8, 9))
         for name, style in (("drive", "-"), ("driven", "--")):
             ang = np.degrees(np.mod(ds[f"space_angle_{name}"].values, 2 * np.pi))
             order = np.argsort(ang)
@@ -179,7 +193,7 @@ class LPResult:
         fig.suptitle(f"{a['pump']}: LP model, η_v = {a['volumetric_efficiency']:.4f}, "
                      f"ripple {a['outlet_pressure_ripple_pa'] / 1e5:.3f} bar p-p")
         fig.tight_layout()
-        return [save_figure(fig, path)]
+        return fig
 
 
 def run_summary_lines(result: LPResult) -> list[str]:

@@ -5,10 +5,12 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from gearpump.results.io import write_netcdf_atomic
+from gearpump.results.protocol import DatasetResult
 
 
-class ValidationResult:
+class ValidationResult(DatasetResult):
+    """Predicted against measured volumetric efficiency (``gearpump validate``)."""
+
     def __init__(self, dataset: xr.Dataset):
         self.dataset = dataset
 
@@ -44,7 +46,7 @@ class ValidationResult:
         )
         return cls(ds)
 
-    def to_dict(self) -> dict:
+    def _summary(self) -> dict:
         a = self.dataset.attrs
         return {
             "tests": int(self.dataset.sizes["test"]),
@@ -58,21 +60,11 @@ class ValidationResult:
                 self.dataset["predicted_volumetric_efficiency"].values.tolist(),
         }
 
-    def save(self, path):
-        return write_netcdf_atomic(path, self.dataset)
-
-    def plot(self, path) -> list:
-        """Parity plot (FILE) and eta_v against speed for each pressure (FILE_conditions)."""
-        from pathlib import Path
-
-        import matplotlib.pyplot as plt
-
-        from gearpump.plotting import save_figure
-
+    def _draw(self, ax, **kw) -> None:
+        """Parity plot: predicted against measured eta_v."""
         ds = self.dataset
         m = ds["measured_volumetric_efficiency"].values
         p = ds["predicted_volumetric_efficiency"].values
-        fig, ax = plt.subplots(figsize=(5.5, 5))
         ax.scatter(m, p, s=18)
         lo, hi = min(m.min(), p.min()), max(m.max(), p.max())
         pad = 0.1 * (hi - lo + 1e-6)
@@ -81,9 +73,26 @@ class ValidationResult:
         ax.set_ylabel("predicted η_v")
         ax.set_title(f"{ds.attrs['pump']}: RMS error {ds.attrs['rms_error'] * 100:.2f} pp")
         ax.grid(True, alpha=0.3)
-        files = [save_figure(fig, path)]
+
+    def _figure(self, **kw):
+        from gearpump.plotting import new_figure
+
+        fig, ax = new_figure(figsize=(5.5, 5))
+        self._draw(ax, **kw)
+        return fig
+
+    def plot_files(self, path) -> list:
+        """Parity plot (FILE) and eta_v against speed for each pressure (FILE_conditions)."""
+        from pathlib import Path
+
+        from gearpump.plotting import new_figure, save_figure
+
+        ds = self.dataset
+        m = ds["measured_volumetric_efficiency"].values
+        p = ds["predicted_volumetric_efficiency"].values
+        files = [save_figure(self._figure(), path)]
         path = Path(path)
-        fig, ax = plt.subplots(figsize=(7, 4.5))
+        fig, ax = new_figure(figsize=(7, 4.5))
         rpm = ds["speed"].values * 30 / np.pi
         dp = ds["delta_p"].values / 1e5
         for level in np.unique(np.round(dp, 3)):

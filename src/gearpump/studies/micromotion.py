@@ -93,7 +93,7 @@ def accelerate(x, gx, history, depth: int = 8, mixing: float = RELAXATION):
 
 
 @dataclass(frozen=True)
-class MicromotionResult:
+class MicromotionSolution:
     result: object                 # LPResult of the coupled solution
     centred: object                # LPResult with centred gears
     eccentricity: np.ndarray       # (n, 2, 2) gear-centre offsets [m]
@@ -172,11 +172,12 @@ def _to_grid(values, n_new):
 
 
 def run_micromotion(pump: PumpInput, progress: bool = False,
-                    use_cache: bool = True) -> MicromotionResult:
+                    use_cache: bool = True) -> MicromotionSolution:
     """The coupled solution. With a step finer than 0.75 deg the coupling iterates on a 1 deg
     grid first (cheap), then on the fine grid from the interpolated positions."""
     from gearpump.fluid.properties import oil_state
     from gearpump.results.lp import LPResult
+    from gearpump.results.micromotion import MicromotionResult
 
     if pump.bearings is None:
         raise InputError("bearings", "<missing>", "the micromotion needs a [bearings] section "
@@ -233,7 +234,7 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
             f"lp.micromotion_tolerance, or refine kinematics.angular_step")
     sol = solve_lp(pump, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
                    eccentricity=ecc, tables=sol.tables)
-    result = LPResult.from_solution(sol, pump)
+    result = MicromotionResult.from_solution(sol, pump)
     tables = sol.tables
     min_gap = []
     for g in (0, 1):
@@ -257,7 +258,7 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
     ds.attrs["eccentricity_ratio"] = ratio.max(axis=0).tolist()
     ds.attrs["min_film_thickness_m"] = (brg.radial_clearance * (1 - ratio.max(axis=0))).tolist()
     ds.attrs["wall_time_s"] = time.perf_counter() - t0
-    return MicromotionResult(result=result, centred=centred, eccentricity=ecc,
+    return MicromotionSolution(result=result, centred=centred, eccentricity=ecc,
                              eccentricity_ratio=ratio, min_tip_clearance=np.array(min_gap),
                              iterations=it, residual=residual, converged=converged,
                              centred_start=centred_start)

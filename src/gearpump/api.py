@@ -1,0 +1,341 @@
+"""The Python API of gearpump: one function per analysis, each returning a result object.
+
+>>> import gearpump as gp
+>>> pump = gp.load_pump("examples/ch3_table6.toml")                  # validated, frozen
+>>> pump2 = pump.replace({"operating.speed": "1500 rpm"})           # same rules as --set
+>>> lp = gp.run_lp(pump2)
+>>> loads = gp.run_loads(lp, method="CM")                            # no second LP solve
+>>> fig = lp.plot()                                                  # a Figure; no backend set
+
+Every result follows one protocol (:mod:`gearpump.results.protocol`): ``summary()`` is the
+dict that the matching ``gearpump COMMAND --json`` prints (less ``"files"``), ``to_xarray()``,
+``save(path)`` (``.nc`` or ``.json``, atomic), ``Cls.load(path)`` and ``plot(ax=None)``.
+
+Units: SI everywhere (m, Pa, Pa s, N, rad/s); an argument whose name ends in ``_rpm`` is in
+revolutions per minute. A bad input raises :class:`gearpump.errors.InputError` naming the
+argument (or pump-file key), the value and the rule; the CLI prints the same line.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from gearpump.errors import InputError
+
+if TYPE_CHECKING:
+    from gearpump.config.schema import PumpInput
+    from gearpump.results.bearing import BearingResult
+    from gearpump.results.drag import DragFitResult
+    from gearpump.results.dynamics import ModalResult, SweepResult
+    from gearpump.results.geometry import GeometryResult
+    from gearpump.results.loads import LoadsResult
+    from gearpump.results.lp import LPResult
+    from gearpump.results.micromotion import MicromotionResult
+    from gearpump.results.validation import ValidationResult
+
+RPM = 2 * math.pi / 60          # rad/s per rpm
+LOAD_METHODS = ("CM", "PM1", "PM2")
+
+#: most speeds, outlet pressures and operating points one sweep may ask for [-]
+MAX_SPEEDS = 5000
+MAX_PRESSURES = 200
+MAX_POINTS = 20000
+MAX_SPEED_RPM = 30000.0
+MAX_OUTLET_PRESSURE = 2000e5    # [Pa]
+
+#: plausible ranges of the journal-bearing inputs, SI (low, high, as shown in the message)
+BEARING_BOUNDS = {"diameter": (1e-3, 2.0, "[1 mm, 2 m]"),
+                  "viscosity": (1e-4, 100.0, "[0.1, 1e5] mPa*s"),
+                  "speed": (RPM, 30000 * RPM, "[1, 30000] rpm"),
+                  "load": (0.0, 1e8, "(0, 100] MN")}
+BEARING_INPUTS = ("diameter", "length", "radial_clearance", "viscosity", "speed", "load")
+
+
+# ----------------------------------------------------------------------------- inputs
+
+def load_pump(path: str | Path, overrides: Iterable[str] = ()) -> PumpInput:
+    """Read, validate and freeze a TOML pump file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The pump file (every dimensional value with its unit, e.g. ``"40 mm"``).
+    overrides : iterable of str
+        ``"dotted.key=value"`` strings, exactly as ``--set`` takes them.
+
+    Returns
+    -------
+    PumpInput
+        Frozen; change it with :meth:`PumpInput.replace`.
+    """
+    from gearpump.config import load_pump_file
+
+    return load_pump_file(path, overrides=overrides)
+
+
+def check_pump(pump: PumpInput):
+    """Derived quantities and warnings of a pump without running an analysis (``gearpump check``)."""
+    from gearpump.studies.geometry import check_pump as check
+
+    return check(pump)
+
+
+# ----------------------------------------------------------------------------- geometry, LP
+
+def run_geometry(pump: PumpInput, progress: bool = False) -> GeometryResult:
+    """Gear-pair geometry and kinematics over a revolution (thesis §3.2-3.3).
+
+    ``result.kinematics`` is the :class:`~gearpump.results.kinematics.KinematicsResult`
+    (tooth-space volumes [m^3], kinematic flow [m^3/s], trapped volume vs angle [rad]).
+    """
+    from gearpump.studies.geometry import run_geometry as run
+
+    return run(pump, progress=progress)
+
+
+def run_lp(pump: PumpInput, use_cache: bool = True, progress: bool = False) -> LPResult:
+    """The lumped-parameter fluid model at the pump's operating point (thesis §3.5-3.7).
+
+    The result keeps the periodic solution, so :func:`run_loads` needs no second solve.
+    Raises :class:`~gearpump.errors.ConvergenceError` when no finite periodic state is found.
+    """
+    from gearpump.studies.lp import run_lp as run
+
+    return run(pump, progress=progress, use_cache=use_cache)
+
+
+def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
+    """Pressure force and torque on both gears from an LP result (thesis §3.4.4, Eqns 68-69).
+
+    Parameters
+    ----------
+    lp : LPResult
+        A result of :func:`run_lp` or :func:`run_micromotion` in this session (a result
+        loaded from a file holds no LP solution).
+    method : {"CM", "PM1", "PM2"}
+        CM: control-volume pressures on their own flanks; PM1: the mesh ignored; PM2: the mesh
+        only while two contacts trap a volume.
+    """
+    from gearpump.lp.loads import gear_loads
+    from gearpump.results.loads import LoadsResult
+    from gearpump.studies.geometry import gear_pair_from_input
+
+    if method not in LOAD_METHODS:
+        raise InputError("method", method, "must be one of " + ", ".join(LOAD_METHODS))
+    sol, pump = getattr(lp, "solution", None), getattr(lp, "pump", None)
+    if sol is None or pump is None:
+        raise InputError("lp", type(lp).__name__, "holds no LP solution (a loaded result?); "
+                         "pass the result of gearpump.run_lp(pump)")
+    pair = gear_pair_from_input(pump.gears)
+    eta = pump.lp.hydromechanical_efficiency
+    return LoadsResult.from_loads(gear_loads(sol, pair, method, eta), sol, pair, pump)
+
+
+def run_micromotion(pump: PumpInput, use_cache: bool = True,
+                    progress: bool = False) -> MicromotionResult:
+    """The LP model coupled with the gear-centre motion on the journal bearings (thesis §3.6):
+    needs the pump file's ``[bearings]`` section."""
+    from gearpump.studies.micromotion import run_micromotion as run
+
+    return run(pump, progress=progress, use_cache=use_cache).result
+
+
+def run_validation(pump: PumpInput, tests_path: str | Path, micromotion: bool = False,
+                   workers: int | None = 1, progress: bool = False) -> ValidationResult:
+    """Predicted against measured eta_v for each row of a test CSV (thesis §3.8), with the
+    sensitivity of eta_v to each clearance [1/m]. ``workers=None`` uses one process per core."""
+    from gearpump.studies.validation import pumps_for_rows, read_tests
+    from gearpump.studies.validation import run_validation as run
+
+    pumps_for_rows(pump, read_tests(tests_path), tests_path)   # refuse a bad table before any work
+    return run(pump, tests_path, micromotion=micromotion, progress=progress, workers=workers)
+
+
+def fit_drag(pump: PumpInput, tests_path: str | Path) -> DragFitResult:
+    """Drag law ``c = a1 w^-a2 + a3`` [N s/m] fitted to performance tests (thesis Eqns 16-18)."""
+    from gearpump.studies.drag import fit_drag as fit
+
+    return fit(pump, tests_path)
+
+
+# ----------------------------------------------------------------------------- Chapter 2
+
+def run_modal(pump: PumpInput, speeds_rpm: Sequence[float] | None = None) -> ModalResult:
+    """Natural frequencies [Hz], mode shapes and mesh participation of the linearised 6-DOF
+    model (thesis Ch. 2), with the Campbell diagram over ``speeds_rpm`` (default 500-6000)."""
+    from gearpump.studies.dynamics import run_modal as run
+
+    if speeds_rpm is not None:
+        speeds_rpm = _checked_speeds(speeds_rpm, "speeds_rpm")
+    return run(pump, speeds_rpm=speeds_rpm)
+
+
+def run_dynamics(pump: PumpInput, speeds_rpm: Sequence[float] | None = None,
+                 outlet_pressures_pa: Sequence[float] | None = None, trap: str | None = None,
+                 progress: bool = False) -> SweepResult:
+    """Chapter 2 forced response over speeds [rpm] x absolute outlet pressures [Pa].
+
+    Defaults are the pump file's speed and outlet pressure; ``trap`` is ``"none"`` or a trap
+    case (``"W"``, ``"M"``, ``"T"``), default the pump file's.
+    """
+    from gearpump.studies.dynamics import run_sweep
+
+    op = pump.operating
+    given = speeds_rpm is not None
+    speeds = (_checked_speeds(speeds_rpm, "speeds_rpm") if given
+              else np.array([op.speed / RPM]))
+    pressures = (_checked_pressures(outlet_pressures_pa, op.inlet_pressure)
+                 if outlet_pressures_pa is not None else np.array([op.outlet_pressure]))
+    if speeds.size * pressures.size > MAX_POINTS:
+        raise InputError("speeds_rpm", f"{speeds.size} speeds", f"with {pressures.size} pressures "
+                         f"makes {speeds.size * pressures.size} points; at most {MAX_POINTS}")
+    return run_sweep(pump, speeds, pressures, trap=trap, progress=progress,
+                     speed_key="speeds_rpm" if given else "operating.speed")
+
+
+def _checked_speeds(values, key: str) -> np.ndarray:
+    speeds = np.atleast_1d(np.asarray(values, dtype=float))
+    if speeds.ndim != 1 or speeds.size == 0:
+        raise InputError(key, _shown(values), "needs a 1-D sequence of speeds in rpm")
+    if speeds.size > MAX_SPEEDS:
+        raise InputError(key, _shown(values), f"asks for {speeds.size} speeds; at most {MAX_SPEEDS}")
+    if not np.all(np.isfinite(speeds)) or np.any(speeds <= 0) or np.any(speeds > MAX_SPEED_RPM):
+        raise InputError(key, _shown(values), f"speeds must be finite, > 0 and at most "
+                         f"{MAX_SPEED_RPM:g} rpm")
+    return speeds
+
+
+def _checked_pressures(values, inlet: float) -> np.ndarray:
+    key = "outlet_pressures_pa"
+    p = np.atleast_1d(np.asarray(values, dtype=float))
+    if p.ndim != 1 or p.size == 0:
+        raise InputError(key, _shown(values), "needs a 1-D sequence of absolute pressures in Pa")
+    if p.size > MAX_PRESSURES:
+        raise InputError(key, _shown(values), f"lists {p.size} pressures; at most {MAX_PRESSURES}")
+    if not np.all(np.isfinite(p)) or np.any(p > MAX_OUTLET_PRESSURE):
+        raise InputError(key, _shown(values), "outlet pressures must be finite and at most 2000 bar")
+    if np.any(p <= inlet):
+        raise InputError(key, _shown(values), "outlet pressures (absolute) must exceed the inlet "
+                         f"pressure {inlet:.6g} Pa")
+    return p
+
+
+def _shown(values) -> str:
+    text = np.array2string(np.asarray(values), threshold=6, separator=", ")
+    return text if len(text) < 120 else text[:117] + "..."
+
+
+# ----------------------------------------------------------------------------- bearings
+
+def run_bearing(diameter: float, length: float, radial_clearance: float, viscosity: float,
+                speed_rpm: float, load: float) -> BearingResult:
+    """A finite plain journal bearing under a steady load: eccentricity, attitude, film
+    thickness, stiffness and damping (finite-difference Reynolds equation, Reynolds cavitation).
+
+    Parameters
+    ----------
+    diameter, length, radial_clearance : float
+        Journal diameter D [m], bearing length L [m], radial clearance C [m].
+    viscosity : float
+        Dynamic viscosity [Pa s].
+    speed_rpm : float
+        Journal speed [rpm].
+    load : float
+        Steady load W [N].
+    """
+    values = {"diameter": diameter, "length": length, "radial_clearance": radial_clearance,
+              "viscosity": viscosity, "speed": _number("speed_rpm", speed_rpm) * RPM, "load": load}
+    keys = {name: name for name in values} | {"speed": "speed_rpm"}
+    shown = dict(values, speed=speed_rpm)
+    return solve_journal_bearing(values, shown, keys)
+
+
+def _number(key: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise InputError(key, repr(value), "must be a number in SI units (speed in rpm)")
+    return float(value)
+
+
+def solve_journal_bearing(values: dict, shown: dict, keys: dict) -> BearingResult:
+    """Check the SI ``values`` of :data:`BEARING_INPUTS` and solve the bearing; a refusal names
+    ``keys[name]`` and ``shown[name]`` (the CLI passes its flags and the text typed)."""
+    from gearpump.bearings.journal import JournalBearing, solve_bearing
+    from gearpump.results.bearing import BearingResult
+
+    si = {}
+    for name in BEARING_INPUTS:
+        value = _number(keys[name], values[name])
+        if not (math.isfinite(value) and value > 0):
+            raise InputError(keys[name], shown[name], "must be > 0")
+        si[name] = value
+    for name, (low, high, text) in BEARING_BOUNDS.items():
+        if not low <= si[name] <= high:
+            raise InputError(keys[name], shown[name], f"must lie in {text}")
+    key, value = keys["radial_clearance"], shown["radial_clearance"]
+    if si["radial_clearance"] >= 0.05 * si["diameter"]:
+        raise InputError(key, value, "must be below 5 % of the diameter (a thin film)")
+    if si["radial_clearance"] < 1e-5 * si["diameter"]:
+        raise InputError(key, value, "must be at least 1e-5 x the diameter")
+    ratio = si["length"] / si["diameter"]
+    if not 0.05 <= ratio <= 5.0:
+        raise InputError(keys["length"], shown["length"], f"L/D = {ratio:.4g} must lie in [0.05, "
+                         "5] (the range of the Reynolds solver and of its corrected closed forms)")
+    bearing = JournalBearing(si["diameter"], si["length"], si["radial_clearance"], si["viscosity"])
+    try:
+        point = solve_bearing(bearing, si["speed"], si["load"])
+    except ValueError:
+        raise InputError(keys["load"], shown["load"], "is too high for this bearing: the film "
+                         "would need an eccentricity ratio above 0.985; raise the speed, the size "
+                         "or the viscosity") from None
+    return BearingResult(bearing=bearing, point=point)
+
+
+# ----------------------------------------------------------------------------- files
+
+def load_result(path: str | Path):
+    """Any result saved by ``result.save(path)``, as an object of its own class."""
+    import json
+
+    import xarray as xr
+
+    from gearpump.results import protocol
+
+    path = Path(path)
+    if path.suffix.lower() == ".json":
+        try:
+            name = json.loads(path.read_text(encoding="utf-8")).get(protocol.CLASS_ATTR)
+        except (OSError, ValueError, AttributeError) as exc:
+            raise InputError("FILE", str(path), f"is not a saved gearpump result ({exc})") from None
+    else:
+        try:
+            with xr.open_dataset(path, engine="h5netcdf") as ds:
+                name = ds.attrs.get(protocol.CLASS_ATTR)
+        except (OSError, ValueError) as exc:
+            raise InputError("FILE", str(path), f"is not a NetCDF result ({exc})") from None
+    classes = result_classes()
+    if name not in classes:
+        raise InputError("FILE", str(path), "names no gearpump result class; load it with "
+                         "the class, e.g. gearpump.LPResult.load(path)")
+    return classes[name].load(path)
+
+
+def result_classes() -> dict:
+    """Every result class of the protocol, by name."""
+    from gearpump.results.bearing import BearingResult
+    from gearpump.results.drag import DragFitResult
+    from gearpump.results.dynamics import ModalResult, SweepResult
+    from gearpump.results.geometry import GeometryResult
+    from gearpump.results.kinematics import KinematicsResult
+    from gearpump.results.loads import LoadsResult
+    from gearpump.results.lp import LPResult
+    from gearpump.results.micromotion import MicromotionResult
+    from gearpump.results.validation import ValidationResult
+
+    return {cls.__name__: cls for cls in (
+        GeometryResult, KinematicsResult, ModalResult, SweepResult, LPResult, LoadsResult,
+        MicromotionResult, BearingResult, ValidationResult, DragFitResult)}

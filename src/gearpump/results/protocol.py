@@ -1,0 +1,181 @@
+"""The one protocol every analysis result follows.
+
+=================  ==========================================================================
+``summary()``      the dict ``gearpump COMMAND --json`` prints (less its ``"files"`` key)
+``to_xarray()``    the result's data as an :class:`xarray.Dataset`, units in ``attrs``
+``save(path)``     atomic; NetCDF (``.nc``) or JSON (``.json``) by the suffix
+``Cls.load(path)`` the saved result again: ``Cls.load(p).summary() == r.summary()``
+``plot(ax=None)``  a :class:`matplotlib.figure.Figure` (nothing written, no backend set)
+=================  ==========================================================================
+
+A saved file carries the summary (as JSON text in the attribute ``gearpump_summary``), so a
+loaded result reports exactly the summary that was saved, even for results whose summary needs
+objects that a file does not hold (the gear pair, the pump file). The NetCDF variables are those
+of the command's ``--out`` file; the protocol only adds attributes.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from gearpump.errors import InputError
+
+#: dataset attribute holding the summary and the result class of a saved file
+SUMMARY_ATTR = "gearpump_summary"
+CLASS_ATTR = "gearpump_result"
+
+
+def plain(obj):
+    """``obj`` with numpy scalars and arrays turned into Python numbers and lists."""
+    if isinstance(obj, dict):
+        return {str(k): plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [plain(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return plain(obj.tolist())
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.floating):
+        return float(obj)
+    return obj
+
+
+def same_summary(a: dict, b: dict) -> bool:
+    """Equality of two summaries, NaN equal to NaN (a missing quantity is NaN, see the CLI)."""
+    def norm(obj):
+        obj = plain(obj)
+        if isinstance(obj, float) and math.isnan(obj):
+            return "NaN"
+        if isinstance(obj, dict):
+            return {k: norm(v) for k, v in obj.items()}
+        if isinstance(obj, list):
+            return [norm(v) for v in obj]
+        return obj
+    return norm(a) == norm(b)
+
+
+class Result:
+    """Base of every result: subclasses implement ``_summary``, ``_dataset`` and ``_draw``
+    (one panel on a given axes) and may override ``_figure`` (the full figure)."""
+
+    _stored_summary: dict | None = None
+    _stored_dataset: xr.Dataset | None = None
+
+    # --- the protocol --------------------------------------------------------------------
+    def summary(self) -> dict:
+        """The dict that ``--json`` prints for this result (SI units in the key names)."""
+        if self._stored_summary is not None:
+            return copy.deepcopy(self._stored_summary)
+        return self._summary()
+
+    def to_dict(self) -> dict:
+        """Alias of :meth:`summary` (the name of issues 2-5)."""
+        return self.summary()
+
+    def to_xarray(self) -> xr.Dataset:
+        """The result's data as an xarray Dataset (units in each variable's ``attrs``)."""
+        if self._stored_dataset is not None:
+            return self._stored_dataset
+        return self._dataset()
+
+    def save(self, path) -> Path:
+        """Write the result atomically: NetCDF for ``.nc``, JSON for ``.json``; returns ``path``."""
+        from gearpump.results.io import write_netcdf_atomic, write_text_atomic
+
+        path = Path(path)
+        summary = self.summary()
+        ds = self.to_xarray().copy()
+        if path.suffix.lower() == ".json":
+            doc = {CLASS_ATTR: type(self).__name__, "summary": plain(summary),
+                   "dataset": plain(ds.to_dict(data="list"))}
+            return write_text_atomic(path, json.dumps(doc, indent=1) + "\n")
+        ds.attrs[SUMMARY_ATTR] = json.dumps(plain(summary))
+        ds.attrs[CLASS_ATTR] = type(self).__name__
+        return write_netcdf_atomic(path, ds)
+
+    @classmethod
+    def load(cls, path):
+        """Read a result written by :meth:`save` (or by the command's ``--out``)."""
+        path = Path(path)
+        if path.suffix.lower() == ".json":
+            try:
+                doc = json.loads(path.read_text(encoding="utf-8"))
+                ds = xr.Dataset.from_dict(doc["dataset"])
+                summary = doc["summary"]
+            except (OSError, ValueError, KeyError, TypeError) as exc:
+                raise InputError("FILE", str(path), f"is not a saved gearpump result ({exc})") from None
+        else:
+            try:
+                with xr.open_dataset(path, engine="h5netcdf") as opened:
+                    ds = opened.load()
+            except (OSError, ValueError) as exc:
+                raise InputError("FILE", str(path), f"is not a NetCDF result ({exc})") from None
+            text = ds.attrs.pop(SUMMARY_ATTR, None)
+            summary = json.loads(text) if text is not None else None
+        ds.attrs.pop(CLASS_ATTR, None)
+        obj = cls._from_dataset(ds, path)
+        if summary is not None:
+            object.__setattr__(obj, "_stored_summary", summary)
+        return obj
+
+    def plot(self, ax=None, **kw):
+        """A matplotlib Figure of the result: the full figure, or the main panel drawn on
+        ``ax`` (then ``ax.figure`` is returned). Nothing is written; ``fig.savefig`` saves."""
+        if ax is None:
+            return self._figure(**kw)
+        self._draw(ax, **kw)
+        return ax.figure
+
+    # --- hooks -----------------------------------------------------------------------------
+    def _summary(self) -> dict:
+        raise NotImplementedError
+
+    def _dataset(self) -> xr.Dataset:
+        raise NotImplementedError
+
+    def _draw(self, ax, **kw) -> None:
+        raise NotImplementedError
+
+    def _figure(self, **kw):
+        from gearpump.plotting import new_figure
+
+        fig, ax = new_figure()
+        self._draw(ax, **kw)
+        fig.tight_layout()
+        return fig
+
+    @classmethod
+    def _from_dataset(cls, ds: xr.Dataset, path):
+        """A result rebuilt from a saved dataset; by default one that holds only its data
+        and its saved summary (``_stored_summary`` is set by :meth:`load`)."""
+        obj = cls.__new__(cls)
+        object.__setattr__(obj, "_stored_dataset", ds)
+        return obj
+
+
+class DatasetResult(Result):
+    """A result that is its dataset (``self.dataset``); the summary is computed from it."""
+
+    def __init__(self, dataset: xr.Dataset):
+        self.dataset = dataset
+
+    def _dataset(self) -> xr.Dataset:
+        return self.dataset
+
+    @classmethod
+    def _from_dataset(cls, ds: xr.Dataset, path):
+        return cls(ds)
+
+    def summary(self) -> dict:
+        """The dict that ``--json`` prints for this result (SI units in the key names)."""
+        if self._stored_summary is not None:
+            return copy.deepcopy(self._stored_summary)
+        return plain(self._summary())
