@@ -48,18 +48,24 @@ def plain(obj):
     return obj
 
 
-def same_summary(a: dict, b: dict) -> bool:
-    """Equality of two summaries, NaN equal to NaN (a missing quantity is NaN, see the CLI)."""
-    def norm(obj):
-        obj = plain(obj)
-        if isinstance(obj, float) and math.isnan(obj):
-            return "NaN"
-        if isinstance(obj, dict):
-            return {k: norm(v) for k, v in obj.items()}
-        if isinstance(obj, list):
-            return [norm(v) for v in obj]
-        return obj
-    return norm(a) == norm(b)
+def same_summary(a: dict, b: dict, rel: float = 0.0) -> bool:
+    """Equality of two summaries, NaN equal to NaN and to None (the CLI prints a missing
+    quantity, NaN, as null);
+    with ``rel`` > 0, numbers within that relative difference count as equal."""
+    def same(x, y) -> bool:
+        if x is None or y is None:       # the CLI prints a NaN as null
+            return all(v is None or isinstance(v, float) and math.isnan(v) for v in (x, y))
+        if isinstance(x, dict) and isinstance(y, dict):
+            return x.keys() == y.keys() and all(same(x[k], y[k]) for k in x)
+        if isinstance(x, list) and isinstance(y, list):
+            return len(x) == len(y) and all(same(u, v) for u, v in zip(x, y))
+        numbers = (int, float)
+        if isinstance(x, numbers) and isinstance(y, numbers) and not isinstance(x, bool):
+            if math.isnan(x) or math.isnan(y):
+                return math.isnan(x) and math.isnan(y)
+            return x == y or math.isclose(x, y, rel_tol=rel, abs_tol=0.0)
+        return x == y
+    return same(plain(a), plain(b))
 
 
 class Result:
