@@ -5,8 +5,9 @@ Layers (imports point downwards only)::
     config/      pump-file schema, unit parsing (the edge: units live only here)
     geometry/    involute + trochoid flanks, gear pair, path of contact
     kinematics/  tooth-space volumes, kinematic flow, trapped volume, flank distance
-    results/     result objects that save / load / plot themselves
-    cli/         one module per subcommand
+    results/     result objects that save / load / plot themselves (one protocol)
+    api.py       the Python API exported here
+    cli/         one module per subcommand, a thin layer over api.py
 
 Everything below ``config`` works in SI units on plain floats and numpy arrays.
 

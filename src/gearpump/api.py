@@ -79,7 +79,18 @@ def load_pump(path: str | Path, overrides: Iterable[str] = ()) -> PumpInput:
 
 
 def check_pump(pump: PumpInput):
-    """Derived quantities and warnings of a pump without running an analysis (``gearpump check``)."""
+    """Check a pump: derived quantities and warnings, no analysis (``gearpump check``).
+
+    Parameters
+    ----------
+    pump : PumpInput
+        The validated pump.
+
+    Returns
+    -------
+    CheckReport
+        ``to_dict()`` is the dict ``gearpump check --json`` prints.
+    """
     from gearpump.studies.geometry import check_pump as check
 
     return check(pump)
@@ -88,10 +99,21 @@ def check_pump(pump: PumpInput):
 # ----------------------------------------------------------------------------- geometry, LP
 
 def run_geometry(pump: PumpInput, progress: bool = False) -> GeometryResult:
-    """Gear-pair geometry and kinematics over a revolution (thesis §3.2-3.3).
+    """Compute the gear-pair geometry and the kinematics over a revolution (thesis §3.2-3.3).
 
-    ``result.kinematics`` is the :class:`~gearpump.results.kinematics.KinematicsResult`
-    (tooth-space volumes [m^3], kinematic flow [m^3/s], trapped volume vs angle [rad]).
+    Parameters
+    ----------
+    pump : PumpInput
+        The validated pump (``kinematics.angular_step`` [rad] sets the resolution).
+    progress : bool
+        Show a progress bar on stderr.
+
+    Returns
+    -------
+    GeometryResult
+        ``result.kinematics`` is the :class:`~gearpump.results.kinematics.KinematicsResult`:
+        tooth-space volumes [m^3], kinematic flow [m^3/s] and trapped volume [m^3] against the
+        driving-gear angle [rad].
     """
     from gearpump.studies.geometry import run_geometry as run
 
@@ -99,10 +121,27 @@ def run_geometry(pump: PumpInput, progress: bool = False) -> GeometryResult:
 
 
 def run_lp(pump: PumpInput, use_cache: bool = True, progress: bool = False) -> LPResult:
-    """The lumped-parameter fluid model at the pump's operating point (thesis §3.5-3.7).
+    """Solve the lumped-parameter fluid model at the pump's operating point (thesis §3.5-3.7).
 
-    The result keeps the periodic solution, so :func:`run_loads` needs no second solve.
-    Raises :class:`~gearpump.errors.ConvergenceError` when no finite periodic state is found.
+    Parameters
+    ----------
+    pump : PumpInput
+        The validated pump (operating point, clearances, oil, LP settings).
+    use_cache : bool
+        Read the geometry tables from ``$GEARPUMP_CACHE`` when present.
+    progress : bool
+        Show progress bars on stderr.
+
+    Returns
+    -------
+    LPResult
+        Tooth-space pressures [Pa], delivery flow [m^3/s], volumetric efficiency [-] and
+        ripple [Pa]; it keeps the periodic solution, so :func:`run_loads` needs no second solve.
+
+    Raises
+    ------
+    ConvergenceError
+        When no finite periodic state is found.
     """
     from gearpump.studies.lp import run_lp as run
 
@@ -110,7 +149,10 @@ def run_lp(pump: PumpInput, use_cache: bool = True, progress: bool = False) -> L
 
 
 def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
-    """Pressure force and torque on both gears from an LP result (thesis §3.4.4, Eqns 68-69).
+    """Compute the pressure force and torque on both gears from an LP result (thesis §3.4.4).
+
+    The forces are normalised by ``2 r_a dp b`` and the torques by ``b dp (r_a^2 - r_f^2) / 2``
+    (thesis Eqns 68-69).
 
     Parameters
     ----------
@@ -120,6 +162,11 @@ def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
     method : {"CM", "PM1", "PM2"}
         CM: control-volume pressures on their own flanks; PM1: the mesh ignored; PM2: the mesh
         only while two contacts trap a volume.
+
+    Returns
+    -------
+    LoadsResult
+        Force [N], torque [N m], axial force [N] and tilting torque [N m] per gear and frame.
     """
     from gearpump.lp.loads import gear_loads
     from gearpump.results.loads import LoadsResult
@@ -138,8 +185,23 @@ def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
 
 def run_micromotion(pump: PumpInput, use_cache: bool = True,
                     progress: bool = False) -> MicromotionResult:
-    """The LP model coupled with the gear-centre motion on the journal bearings (thesis §3.6):
-    needs the pump file's ``[bearings]`` section."""
+    """Solve the LP model coupled with the gear-centre motion on the journal bearings.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        The validated pump, with a ``[bearings]`` section (diameter, length, clearance [m]).
+    use_cache : bool
+        Read the geometry tables from ``$GEARPUMP_CACHE`` when present.
+    progress : bool
+        Show progress bars on stderr.
+
+    Returns
+    -------
+    MicromotionResult
+        The LP result of the coupled solution, with the gear-centre offsets [m], bearing
+        eccentricity ratios [-], minimum film thickness [m] and tip clearances [m].
+    """
     from gearpump.studies.micromotion import run_micromotion as run
 
     return run(pump, progress=progress, use_cache=use_cache).result
@@ -147,8 +209,26 @@ def run_micromotion(pump: PumpInput, use_cache: bool = True,
 
 def run_validation(pump: PumpInput, tests_path: str | Path, micromotion: bool = False,
                    workers: int | None = 1, progress: bool = False) -> ValidationResult:
-    """Predicted against measured eta_v for each row of a test CSV (thesis §3.8), with the
-    sensitivity of eta_v to each clearance [1/m]. ``workers=None`` uses one process per core."""
+    """Compare predicted and measured volumetric efficiency for each row of a test CSV.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        The nominal pump; each row sets its clearances [m], speed, pressure and temperature.
+    tests_path : str or Path
+        CSV with units in the headers (see ``gearpump validate --help``).
+    micromotion : bool
+        Couple the gear micromotion in every prediction.
+    workers : int or None
+        Worker processes; ``None`` uses one per core.
+    progress : bool
+        Show a progress bar on stderr.
+
+    Returns
+    -------
+    ValidationResult
+        Errors (predicted - measured) [-] and the sensitivity of eta_v to each clearance [1/m].
+    """
     from gearpump.studies.validation import pumps_for_rows, read_tests
     from gearpump.studies.validation import run_validation as run
 
@@ -157,7 +237,20 @@ def run_validation(pump: PumpInput, tests_path: str | Path, micromotion: bool = 
 
 
 def fit_drag(pump: PumpInput, tests_path: str | Path) -> DragFitResult:
-    """Drag law ``c = a1 w^-a2 + a3`` [N s/m] fitted to performance tests (thesis Eqns 16-18)."""
+    """Fit the drag law ``c = a1 w^-a2 + a3`` [N s/m] to performance tests (thesis Eqns 16-18).
+
+    Parameters
+    ----------
+    pump : PumpInput
+        The pump (base radii [m] and displacement of its gears).
+    tests_path : str or Path
+        CSV: speed, delta_p, torque, and optionally flow with volumetric_efficiency.
+
+    Returns
+    -------
+    DragFitResult
+        ``a1`` [N s/m], ``a2`` [-], ``a3`` [N s/m] with standard errors, and the data.
+    """
     from gearpump.studies.drag import fit_drag as fit
 
     return fit(pump, tests_path)
@@ -166,8 +259,20 @@ def fit_drag(pump: PumpInput, tests_path: str | Path) -> DragFitResult:
 # ----------------------------------------------------------------------------- Chapter 2
 
 def run_modal(pump: PumpInput, speeds_rpm: Sequence[float] | None = None) -> ModalResult:
-    """Natural frequencies [Hz], mode shapes and mesh participation of the linearised 6-DOF
-    model (thesis Ch. 2), with the Campbell diagram over ``speeds_rpm`` (default 500-6000)."""
+    """Compute the modes of the linearised 6-DOF model at the operating point (thesis ch. 2).
+
+    Parameters
+    ----------
+    pump : PumpInput
+        The validated pump with its ``[dynamics]`` section.
+    speeds_rpm : sequence of float, optional
+        Speeds [rpm] of the Campbell diagram (default 500-6000 rpm, 56 points).
+
+    Returns
+    -------
+    ModalResult
+        Natural frequencies [Hz], mode shapes, mesh participation [-] and the Campbell data.
+    """
     from gearpump.studies.dynamics import run_modal as run
 
     if speeds_rpm is not None:
@@ -178,10 +283,25 @@ def run_modal(pump: PumpInput, speeds_rpm: Sequence[float] | None = None) -> Mod
 def run_dynamics(pump: PumpInput, speeds_rpm: Sequence[float] | None = None,
                  outlet_pressures_pa: Sequence[float] | None = None, trap: str | None = None,
                  progress: bool = False) -> SweepResult:
-    """Chapter 2 forced response over speeds [rpm] x absolute outlet pressures [Pa].
+    """Run the Chapter 2 forced response over speeds x outlet pressures.
 
-    Defaults are the pump file's speed and outlet pressure; ``trap`` is ``"none"`` or a trap
-    case (``"W"``, ``"M"``, ``"T"``), default the pump file's.
+    Parameters
+    ----------
+    pump : PumpInput
+        The validated pump with its ``[dynamics]`` section.
+    speeds_rpm : sequence of float, optional
+        Driving speeds [rpm]; default the pump file's speed.
+    outlet_pressures_pa : sequence of float, optional
+        Absolute outlet pressures [Pa], each above the inlet pressure; default the pump file's.
+    trap : str, optional
+        ``"none"`` or a trap case of the pump file (``"W"``, ``"M"``, ``"T"``).
+    progress : bool
+        Show a progress bar on stderr.
+
+    Returns
+    -------
+    SweepResult
+        Mesh-force and bearing-force RMS [N], DTE RMS [m] and convergence per point.
     """
     from gearpump.studies.dynamics import run_sweep
 
@@ -234,8 +354,10 @@ def _shown(values) -> str:
 
 def run_bearing(diameter: float, length: float, radial_clearance: float, viscosity: float,
                 speed_rpm: float, load: float) -> BearingResult:
-    """A finite plain journal bearing under a steady load: eccentricity, attitude, film
-    thickness, stiffness and damping (finite-difference Reynolds equation, Reynolds cavitation).
+    """Solve a finite plain journal bearing under a steady load.
+
+    Finite-difference Reynolds equation over a 360 deg film with Reynolds cavitation; the
+    stiffness and damping are its linearisation at the equilibrium.
 
     Parameters
     ----------
@@ -247,6 +369,12 @@ def run_bearing(diameter: float, length: float, radial_clearance: float, viscosi
         Journal speed [rpm].
     load : float
         Steady load W [N].
+
+    Returns
+    -------
+    BearingResult
+        Eccentricity ratio [-], attitude angle, minimum film thickness [m], Sommerfeld
+        number [-], stiffness [N/m] and damping [N s/m] in the load frame.
     """
     values = {"diameter": diameter, "length": length, "radial_clearance": radial_clearance,
               "viscosity": viscosity, "speed": _number("speed_rpm", speed_rpm) * RPM, "load": load}
@@ -262,8 +390,11 @@ def _number(key: str, value) -> float:
 
 
 def solve_journal_bearing(values: dict, shown: dict, keys: dict) -> BearingResult:
-    """Check the SI ``values`` of :data:`BEARING_INPUTS` and solve the bearing; a refusal names
-    ``keys[name]`` and ``shown[name]`` (the CLI passes its flags and the text typed)."""
+    """Check the SI ``values`` of :data:`BEARING_INPUTS` and solve the bearing.
+
+    A refusal names ``keys[name]`` and ``shown[name]`` (the CLI passes its flags and the text
+    typed, :func:`run_bearing` its argument names and values).
+    """
     from gearpump.bearings.journal import JournalBearing, solve_bearing
     from gearpump.results.bearing import BearingResult
 
@@ -298,7 +429,7 @@ def solve_journal_bearing(values: dict, shown: dict, keys: dict) -> BearingResul
 # ----------------------------------------------------------------------------- files
 
 def load_result(path: str | Path):
-    """Any result saved by ``result.save(path)``, as an object of its own class."""
+    """Load any result saved by ``result.save(path)``, as an object of its own class."""
     import json
 
     import xarray as xr
@@ -325,7 +456,7 @@ def load_result(path: str | Path):
 
 
 def result_classes() -> dict:
-    """Every result class of the protocol, by name."""
+    """Return every result class of the protocol, by name."""
     from gearpump.results.bearing import BearingResult
     from gearpump.results.drag import DragFitResult
     from gearpump.results.dynamics import ModalResult, SweepResult

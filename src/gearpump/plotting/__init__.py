@@ -9,7 +9,7 @@ from pathlib import Path
 
 
 def new_figure(nrows: int = 1, ncols: int = 1, figsize=(8, 5), **subplot_kw):
-    """A fresh ``Figure`` and its axes (``Figure.subplots``; no pyplot, no backend)."""
+    """Create a ``Figure`` and its axes (``Figure.subplots``; no pyplot, no backend)."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=figsize)
@@ -17,15 +17,17 @@ def new_figure(nrows: int = 1, ncols: int = 1, figsize=(8, 5), **subplot_kw):
 
 
 def figure_for(ax, figsize=(8, 5)):
-    """The figure and axes to draw one panel on: ``ax``'s own, or a fresh figure."""
+    """Return the figure and axes to draw one panel on: ``ax``'s own, or a fresh figure."""
     if ax is None:
         return new_figure(figsize=figsize)
     return ax.figure, ax
 
 
 def save_figure(fig, path, dpi: int = 150) -> Path:
-    """Write ``fig`` atomically to ``path`` (format from the suffix; rendered in memory, see
-    :mod:`gearpump.results.io`)."""
+    """Write ``fig`` atomically to ``path``, in the format of its suffix.
+
+    The figure is rendered in memory first (see :mod:`gearpump.results.io`).
+    """
     from gearpump.results.io import write_atomic
 
     path = Path(path)

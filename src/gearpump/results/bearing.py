@@ -36,8 +36,10 @@ class BearingResult(Result):
                    "radial_clearance_m": b.radial_clearance, "viscosity_pa_s": b.viscosity})
 
     def _draw(self, ax, **kw) -> None:
-        """The clearance circle and the journal centre at its eccentricity and attitude (load
-        along -y, in units of the radial clearance)."""
+        """Draw the clearance circle and the journal centre at its eccentricity and attitude.
+
+        Lengths in units of the radial clearance; the load points along -y.
+        """
         a = self.to_xarray().attrs
         eps, phi = float(a["eccentricity_ratio"]), float(a["attitude_angle_rad"])
         t = np.linspace(0, 2 * math.pi, 361)

@@ -45,7 +45,7 @@ class DragFitResult(Result):
                    "drag_a2": self.fit.a2, "drag_a3_n_s_per_m": self.fit.a3})
 
     def _draw(self, ax, **kw) -> None:
-        """c against speed with the fitted law (thesis Fig. 8); works on a loaded result."""
+        """Draw c against speed with the fitted law (thesis Fig. 8); works on a loaded result."""
         ds = self.to_xarray()
         a = ds.attrs
         w = ds["speed"].values

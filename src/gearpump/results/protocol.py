@@ -49,9 +49,11 @@ def plain(obj):
 
 
 def same_summary(a: dict, b: dict, rel: float = 0.0) -> bool:
-    """Equality of two summaries, NaN equal to NaN and to None (the CLI prints a missing
-    quantity, NaN, as null);
-    with ``rel`` > 0, numbers within that relative difference count as equal."""
+    """Tell whether two summaries are equal.
+
+    NaN equals NaN and None (the CLI prints a missing quantity, NaN, as null); with
+    ``rel`` > 0, numbers within that relative difference count as equal.
+    """
     def same(x, y) -> bool:
         if x is None or y is None:       # the CLI prints a NaN as null
             return all(v is None or isinstance(v, float) and math.isnan(v) for v in (x, y))
@@ -69,15 +71,18 @@ def same_summary(a: dict, b: dict, rel: float = 0.0) -> bool:
 
 
 class Result:
-    """Base of every result: subclasses implement ``_summary``, ``_dataset`` and ``_draw``
-    (one panel on a given axes) and may override ``_figure`` (the full figure)."""
+    """Base of every result.
+
+    Subclasses implement ``_summary``, ``_dataset`` and ``_draw`` (one panel on a given axes)
+    and may override ``_figure`` (the full figure).
+    """
 
     _stored_summary: dict | None = None
     _stored_dataset: xr.Dataset | None = None
 
     # --- the protocol --------------------------------------------------------------------
     def summary(self) -> dict:
-        """The dict that ``--json`` prints for this result (SI units in the key names)."""
+        """Return the dict that ``--json`` prints for this result (SI units in the key names)."""
         if self._stored_summary is not None:
             return copy.deepcopy(self._stored_summary)
         return self._summary()
@@ -87,7 +92,7 @@ class Result:
         return self.summary()
 
     def to_xarray(self) -> xr.Dataset:
-        """The result's data as an xarray Dataset (units in each variable's ``attrs``)."""
+        """Return the result's data as an xarray Dataset (units in each variable's ``attrs``)."""
         if self._stored_dataset is not None:
             return self._stored_dataset
         return self._dataset()
@@ -133,8 +138,11 @@ class Result:
         return obj
 
     def plot(self, ax=None, **kw):
-        """A matplotlib Figure of the result: the full figure, or the main panel drawn on
-        ``ax`` (then ``ax.figure`` is returned). Nothing is written; ``fig.savefig`` saves."""
+        """Draw the result as a matplotlib Figure.
+
+        Without ``ax``, the full figure; with ``ax``, the main panel drawn on it (then
+        ``ax.figure`` is returned). Nothing is written; ``fig.savefig`` saves.
+        """
         if ax is None:
             return self._figure(**kw)
         self._draw(ax, **kw)
@@ -160,8 +168,11 @@ class Result:
 
     @classmethod
     def _from_dataset(cls, ds: xr.Dataset, path):
-        """A result rebuilt from a saved dataset; by default one that holds only its data
-        and its saved summary (``_stored_summary`` is set by :meth:`load`)."""
+        """Rebuild a result from a saved dataset.
+
+        By default the result holds only its data and its saved summary (``_stored_summary``
+        is set by :meth:`load`).
+        """
         obj = cls.__new__(cls)
         object.__setattr__(obj, "_stored_dataset", ds)
         return obj
@@ -181,7 +192,7 @@ class DatasetResult(Result):
         return cls(ds)
 
     def summary(self) -> dict:
-        """The dict that ``--json`` prints for this result (SI units in the key names)."""
+        """Return the dict that ``--json`` prints for this result (SI units in the key names)."""
         if self._stored_summary is not None:
             return copy.deepcopy(self._stored_summary)
         return plain(self._summary())
