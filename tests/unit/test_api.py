@@ -119,6 +119,15 @@ def test_bearing_equals_cli(capsys):
     assert 0 < brg.summary()["eccentricity_ratio"] < 1
 
 
+def test_micromotion_and_drag_fit_equal_cli(capsys, pump):
+    cli = cli_json(capsys, "lp", LP_PUMP, "--set", COARSE, "--micromotion")
+    mm = gp.run_micromotion(pump).summary()
+    assert same_summary(without_timings(mm), without_timings(cli))
+    assert mm["volumetric_efficiency"] != mm["volumetric_efficiency_centred"]
+    cli = cli_json(capsys, "fit-drag", "examples/drag_tests_synthetic.csv", "--pump", LP_PUMP)
+    assert same_summary(gp.fit_drag(pump, "examples/drag_tests_synthetic.csv").summary(), cli)
+
+
 def _cli_stdout(capsys, *argv) -> str:
     capsys.readouterr()
     assert cli_main(list(argv)) == 0

@@ -105,9 +105,9 @@ def test_plot_returns_a_figure_and_writes_nothing(results, name, tmp_path, monke
 @pytest.mark.parametrize("name", NAMES)
 def test_a_loaded_result_plots(results, name, tmp_path):
     loaded = type(results[name]).load(results[name].save(tmp_path / "r.nc"))
-    if isinstance(results[name], DatasetResult) or name in ("BearingResult", "DragFitResult",
-                                                             "GeometryResult"):
-        assert isinstance(loaded.plot(), Figure)
+    assert isinstance(loaded.plot(), Figure)
+    if isinstance(results[name], DatasetResult) or name == "ModalResult":    # rebuilt from data
+        assert same_summary(loaded._summary(), results[name].summary())
 
 
 def test_a_directory_is_refused_as_a_target(results, tmp_path):

@@ -48,6 +48,7 @@ class ModalResult(Result):
         }
 
     def save_json(self, path) -> Path:
+        """Write the summary alone as JSON (the demo's ``ch2_modal.json``)."""
         return write_text_atomic(path, json.dumps(self.summary(), indent=2) + "\n")
 
     def _dataset(self) -> xr.Dataset:
@@ -58,7 +59,29 @@ class ModalResult(Result):
              "campbell_frequency": (("speed", "mode"), self.campbell_frequencies, {"units": "Hz"})},
             coords={"mode": np.arange(1, 7), "dof": list(DOF_LABELS),
                     "speed": ("speed", self.campbell_speeds_rpm, {"units": "rpm"})},
-            attrs={"pump": self.pump_name})
+            attrs={"pump": self.pump_name, "teeth": list(self.teeth),
+                   "base_radius_m": list(self.base_radii),
+                   "bearing_load_angle_rad": list(self.load_angles),
+                   "speed_rad_per_s": self.speed,
+                   "complex_eigenvalues": int((self.flags or {}).get("complex", False)),
+                   "non_positive_eigenvalues": int((self.flags or {}).get("non_positive", False))})
+
+    @classmethod
+    def _from_dataset(cls, ds: xr.Dataset, path) -> ModalResult:
+        """Rebuild the modal result from its saved dataset (files of this version on)."""
+        a = ds.attrs
+        if "teeth" not in a:
+            return super()._from_dataset(ds, path)
+        return cls(pump_name=str(a["pump"]), frequencies=ds["natural_frequency"].values,
+                   shapes=ds["mode_shape"].values, participation=ds["mesh_participation"].values,
+                   load_angles=tuple(float(v) for v in np.atleast_1d(a["bearing_load_angle_rad"])),
+                   speed=float(a["speed_rad_per_s"]),
+                   teeth=tuple(int(v) for v in np.atleast_1d(a["teeth"])),
+                   campbell_speeds_rpm=ds["speed"].values,
+                   campbell_frequencies=ds["campbell_frequency"].values,
+                   base_radii=tuple(float(v) for v in np.atleast_1d(a["base_radius_m"])),
+                   flags={"complex": bool(a["complex_eigenvalues"]),
+                          "non_positive": bool(a["non_positive_eigenvalues"])})
 
     def _figure(self, **kw):
         return self.plot_modes()
@@ -67,8 +90,8 @@ class ModalResult(Result):
         self.plot_campbell(ax=ax, **kw)
 
     def plot_modes(self):
+        """Mode shapes of both gears (x normal to, y along the line of action)."""
         from gearpump.plotting import new_figure
-
 
         fig, axes = new_figure(2, 3, figsize=(12, 7))
         t = np.linspace(0, 2 * np.pi, 181)
