@@ -14,8 +14,10 @@ import gearpump as gp
 from gearpump.cli.main import main as cli_main
 from gearpump.results.protocol import same_summary
 
-LP_PUMP = "examples/ch3_table6.toml"
-CH2_PUMP = "examples/ch2_table1.toml"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+LP_PUMP = str(EXAMPLES / "ch3_table6.toml")
+CH2_PUMP = str(EXAMPLES / "ch2_table1.toml")
+DRAG_TESTS = str(EXAMPLES / "drag_tests_synthetic.csv")
 COARSE = 'kinematics.angular_step="1 deg"'
 #: summary keys that are measured times, not results
 TIMINGS = ("wall_time_s", "preprocessing_time_s")
@@ -124,8 +126,8 @@ def test_micromotion_and_drag_fit_equal_cli(capsys, pump):
     mm = gp.run_micromotion(pump).summary()
     assert same_summary(without_timings(mm), without_timings(cli))
     assert mm["volumetric_efficiency"] != mm["volumetric_efficiency_centred"]
-    cli = cli_json(capsys, "fit-drag", "examples/drag_tests_synthetic.csv", "--pump", LP_PUMP)
-    assert same_summary(gp.fit_drag(pump, "examples/drag_tests_synthetic.csv").summary(), cli)
+    cli = cli_json(capsys, "fit-drag", DRAG_TESTS, "--pump", LP_PUMP)
+    assert same_summary(gp.fit_drag(pump, DRAG_TESTS).summary(), cli)
 
 
 def _cli_stdout(capsys, *argv) -> str:

@@ -3,6 +3,7 @@ to_xarray(), save() as NetCDF or JSON, Cls.load() round-trips the summary, plot(
 Figure and writes nothing."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,8 +15,10 @@ from gearpump.api import result_classes
 from gearpump.cli.common import _finite
 from gearpump.results.protocol import DatasetResult, same_summary
 
-LP_PUMP = "examples/ch3_table6.toml"
-CH2_PUMP = "examples/ch2_table1.toml"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+LP_PUMP = str(EXAMPLES / "ch3_table6.toml")
+CH2_PUMP = str(EXAMPLES / "ch2_table1.toml")
+DRAG_TESTS = str(EXAMPLES / "drag_tests_synthetic.csv")
 COARSE = 'kinematics.angular_step="1 deg"'
 
 
@@ -23,7 +26,7 @@ def _validation(pump):
     from gearpump.results.validation import ValidationResult
     from gearpump.studies.validation import read_tests
 
-    table = read_tests("examples/lp_tests_synthetic.csv")
+    table = read_tests(EXAMPLES / "lp_tests_synthetic.csv")
     measured = np.linspace(0.95, 0.99, len(table["speed"]))
     predicted = measured - 0.004 * np.cos(np.arange(measured.size))
     return ValidationResult.build(table, measured, predicted, {"lateral_clearance": -1e3}, pump,
@@ -47,7 +50,7 @@ def results(cache):
         "BearingResult": gp.run_bearing(diameter=0.02, length=0.02, radial_clearance=20e-6,
                                         viscosity=0.018, speed_rpm=3020, load=2000.0),
         "ValidationResult": _validation(pump),
-        "DragFitResult": gp.fit_drag(pump, "examples/drag_tests_synthetic.csv"),
+        "DragFitResult": gp.fit_drag(pump, DRAG_TESTS),
     }
     return out
 

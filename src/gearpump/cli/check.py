@@ -14,7 +14,7 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from gearpump.studies.geometry import check_pump
+    from gearpump.api import check_pump
 
     pump = load_pump(args.file, args.overrides)
     report = check_pump(pump)
