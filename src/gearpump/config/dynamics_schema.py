@@ -11,7 +11,7 @@ from typing import Annotated, Literal
 
 from pydantic import BeforeValidator, Field, model_validator
 
-from gearpump.config.schema import (
+from gearpump.config.validators import (
     RuleViolation,
     _Count,
     _pair,

@@ -10,7 +10,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from gearpump.config.schema import _Count, _PlainNumber, _quantity, _Section, _within
+from gearpump.config.validators import _Count, _PlainNumber, _quantity, _Section, _within
 
 #: every [lp] number is bounded: a run states its budget before it starts, and a value the
 #: solver cannot honour (a tolerance below round-off) is refused here, not found out in a hang
