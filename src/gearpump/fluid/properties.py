@@ -11,7 +11,7 @@ solver, whose gaps see at most a few hundred bar, Barus and Roelands differ by <
 
 Below the floor pressure :math:`P_f = \\max(p_v, 500\\,Pa)` vapour and released gas take up
 volume: the mixture density falls linearly to zero as the pressure falls from :math:`P_f` to
-0 (gearpump.numerics.hydraulic_network), so the pressure is positive while the void fraction
+0 (gearpump.fluid.density_kernel), so the pressure is positive while the void fraction
 is below one.
 """
 

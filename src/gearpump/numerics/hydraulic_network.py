@@ -15,11 +15,8 @@ Branch laws (volume flow from *a* to *b*):
 - laminar gap (Eqn 30): :math:`Q = g\\,e^{-\\alpha(\\bar P - P_{ref})}\\Delta P + q_0`, with
   the Barus viscosity at the mean gap pressure and the shear flow :math:`q_0`.
 
-Density law: constant bulk modulus :math:`\\rho = \\rho_r e^{(P-P_r)/K}` (kind 0) or Tait
-:math:`\\rho = \\rho_0/(1 - C\\ln((B+P)/(B+P_0)))` (kind 1). Below the floor pressure
-:math:`P_f` the mixture density falls linearly, :math:`\\rho(P_f)[1 + (P-P_f)/K_c]` with
-:math:`K_c = P_f`: vapour and released gas take the volume while the pressure drops from
-:math:`P_f` to 0 as the void fraction :math:`1-\\rho/\\rho(P_f)` goes from 0 to 1.
+Density law: the oil's, from :func:`gearpump.fluid.density_kernel.density` (constant bulk
+modulus or Tait, with the cavitation floor), packed in a law array; it is re-exported here.
 
 Time stepping: BDF2 (backward Euler on the very first step) with Newton iterations and the
 analytic Jacobian. The Jacobian is *block-arrow*: nodes are grouped in blocks (which only
@@ -41,30 +38,11 @@ import math
 import numpy as np
 from numba import njit
 
+from gearpump.fluid.density_kernel import density
+
 #: Newton corrections below this [Pa] are taken whole (the regularised orifice is linear
 #: there); larger ones are halved until the residual falls
 LINE_SEARCH_ABOVE = 50.0
-
-
-@njit(cache=True)
-def density(p, law):
-    """(rho, drho/dp) for the law array ``[kind, a, b, c, d, p_floor, k_cav]``."""
-    kind = int(law[0])
-    p_floor = law[5]
-    k_cav = law[6]
-    q = p if p > p_floor else p_floor
-    if kind == 0:
-        rho_r, p_r, k = law[1], law[2], law[3]
-        rho = rho_r * math.exp((q - p_r) / k)
-        drho = rho / k
-    else:
-        rho0, b, c, p0 = law[1], law[2], law[3], law[4]
-        den = 1.0 - c * math.log((b + q) / (b + p0))
-        rho = rho0 / den
-        drho = rho0 / (den * den) * c / (b + q)
-    if p < p_floor:
-        return rho * (1.0 + (p - p_floor) / k_cav), rho / k_cav
-    return rho, drho
 
 
 @njit(cache=True)
