@@ -37,6 +37,7 @@ from scipy.integrate import solve_ivp
 from gearpump.config import load_pump_file
 from gearpump.lp.cache import cached_cycle_tables
 from gearpump.lp.network import to_current_inverse
+from gearpump.parallel import all_cores
 from gearpump.studies.geometry import gear_pair_from_input
 from gearpump.studies.lp import relief_groove_polygons, run_lp, solve_lp
 
@@ -146,7 +147,8 @@ HELICAL = ('gears.teeth=[14, 40]', 'gears.helix_angle="28 deg"',
 def cost_table(steps=("1 deg", "0.5 deg")):
     """Cold LP runs (no table cache) against teeth count and angular step (see docstring)."""
     pump_file = ROOT / "examples" / "ch2_table1.toml"
-    run_lp(load_pump_file(pump_file, ['kinematics.angular_step="2 deg"']), use_cache=False)
+    run_lp(load_pump_file(pump_file, ['kinematics.angular_step="2 deg"']), use_cache=False,
+           workers=all_cores())
     designs = [(f"spur {z}/{z}", (f"gears.teeth=[{z}, {z}]",)) for z in (14, 30, 60, 150)]
     designs.append(("helical 14/40, 28 deg", HELICAL))
     print("| design | step | frames | slices | cycles (fine) | tables [s] | wall [s] | CPU [s] "
@@ -156,7 +158,7 @@ def cost_table(steps=("1 deg", "0.5 deg")):
         for step in steps:
             pump = load_pump_file(pump_file, [*overrides, f'kinematics.angular_step="{step}"'])
             t0, c0 = time.perf_counter(), time.process_time()
-            d = run_lp(pump, use_cache=False).to_dict()
+            d = run_lp(pump, use_cache=False, workers=all_cores()).to_dict()
             wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             print(f"| {name} | {step} | {d['budget']['table_frames']} | "
                   f"{pump.lp.axial_slices if pump.gears.helix_angle else 1} | {d['cycles']} | "
@@ -178,9 +180,10 @@ def main():
     pump = load_pump_file(args.pump, [f'kinematics.angular_step="{args.step}"'])
     pair = gear_pair_from_input(pump.gears)
     t0 = time.perf_counter()
-    cached_cycle_tables(pair, pump, relief_groove_polygons(pump, pair), use_cache=False)
+    cached_cycle_tables(pair, pump, relief_groove_polygons(pump, pair), use_cache=False,
+                        workers=all_cores())
     cold = time.perf_counter() - t0
-    run_lp(pump)                              # compile, fill the cache
+    run_lp(pump, workers=all_cores())                            # compile, fill the cache
     times = []
     for _ in range(args.repeats):
         t0 = time.perf_counter()

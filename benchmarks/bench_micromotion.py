@@ -26,6 +26,7 @@ import numpy as np
 from gearpump.config import load_pump_file
 from gearpump.errors import ConvergenceError
 from gearpump.fluid.properties import oil_state
+from gearpump.parallel import all_cores
 from gearpump.studies import micromotion as mm
 from gearpump.studies.geometry import gear_pair_from_input
 from gearpump.studies.lp import solve_lp
@@ -40,7 +41,7 @@ def reference(pump, max_iterations=60):
     oil = oil_state(pump.oil, pump.operating.temperature, pump.operating.inlet_pressure)
     omega = pump.operating.speed
     speeds = (omega, omega * pair.teeth[0] / pair.teeth[1])
-    sol = solve_lp(pump)
+    sol = solve_lp(pump, workers=all_cores())
     ecc = np.zeros((sol.tables.n_steps, 2, 2))
     for it in range(1, max_iterations + 1):
         new, _ = mm._positions(sol, pair, pump, speeds, oil.viscosity)

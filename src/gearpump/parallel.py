@@ -11,7 +11,10 @@
 - workers ignore Ctrl-C (the parent handles it and stops them) and take SIGTERM's default
   action;
 - a process that is itself a worker runs its jobs in turn (:func:`in_worker`): the cores are
-  taken already.
+  taken already, so pools never nest.
+
+Who starts a pool: only a caller that passes ``workers > 1``. Core and study functions take
+``workers=1`` by default; the CLI passes :func:`all_cores`.
 """
 
 from __future__ import annotations
@@ -32,6 +35,12 @@ WATCHDOG_PERIOD = 0.5
 BUDGET_POLL = 0.25
 
 _PR_SET_PDEATHSIG = 1
+
+
+def all_cores() -> int:
+    """The worker count the CLI gives the analyses: every core. Library functions take
+    ``workers=1`` by default and start no pool unless their caller asks."""
+    return os.cpu_count() or 1
 
 
 def in_worker() -> bool:

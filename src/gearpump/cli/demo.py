@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from gearpump.cli.common import show_progress
+from gearpump.parallel import all_cores
 
 DEMO_PUMPS = ("ch2_table1.toml", "ch3_table6.toml")
 
@@ -66,7 +67,7 @@ def _lp_section(out: Path, overrides) -> list[str]:
     from gearpump.studies.lp import run_lp
 
     pump = load_pump_file(example_path(DEMO_LP_PUMP), overrides=overrides)
-    result = run_lp(pump, progress=show_progress())
+    result = run_lp(pump, progress=show_progress(), workers=all_cores())
     files = [result.save(out / "ch3_lp.nc")]
     files += result.plot(out / "ch3_lp_pressures.png")
     d = result.to_dict()

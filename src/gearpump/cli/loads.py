@@ -8,6 +8,7 @@ from gearpump.cli.common import (
     print_json_with_files,
     show_progress,
 )
+from gearpump.parallel import all_cores
 
 
 def register(subparsers):
@@ -30,7 +31,7 @@ def run(args) -> int:
     from gearpump.studies.lp import solve_lp
 
     pump = checked_outputs_then_pump(args, args.file)
-    sol = solve_lp(pump, progress=show_progress() and not args.json)
+    sol = solve_lp(pump, progress=show_progress() and not args.json, workers=all_cores())
     pair = gear_pair_from_input(pump.gears)
     eta = pump.lp.hydromechanical_efficiency
     result = LoadsResult.from_loads(gear_loads(sol, pair, args.method, eta), sol, pair, pump)

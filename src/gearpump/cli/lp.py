@@ -10,6 +10,7 @@ from gearpump.cli.common import (
     print_json_with_files,
     show_progress,
 )
+from gearpump.parallel import all_cores
 
 
 def register(subparsers):
@@ -43,10 +44,10 @@ def run(args) -> int:
         from gearpump.studies.micromotion import run_micromotion
 
         result = run_micromotion(pump, progress=show_progress() and not args.json,
-                                 use_cache=not args.no_cache).result
+                                 use_cache=not args.no_cache, workers=all_cores()).result
     else:
         result = run_lp(pump, progress=show_progress() and not args.json,
-                        use_cache=not args.no_cache)
+                        use_cache=not args.no_cache, workers=all_cores())
     written = []
     if args.out:
         written.append(result.save(args.out))

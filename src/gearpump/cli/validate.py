@@ -8,6 +8,7 @@ from gearpump.cli.common import (
     print_json_with_files,
     show_progress,
 )
+from gearpump.parallel import all_cores
 
 
 def register(subparsers):
@@ -29,7 +30,7 @@ def run(args) -> int:
     pump = checked_outputs_then_pump(args, args.file)
     pumps_for_rows(pump, read_tests(args.tests), args.tests)   # refuse a bad table before any work
     result = run_validation(pump, args.tests, micromotion=args.micromotion,
-                            progress=show_progress() and not args.json)
+                            progress=show_progress() and not args.json, workers=all_cores())
     written = []
     if args.out:
         written.append(result.save(args.out))

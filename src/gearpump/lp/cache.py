@@ -1,18 +1,30 @@
 """On-disk cache of the LP geometry tables, one file per geometry.
 
-The tables depend only on the gear pair, the port angles, the relief grooves and the
+The tables depend only on the gear pair, the port angles, the relief-groove outlines and the
 kinematic settings, not on the operating point: a map of operating points, or a study of
 clearances, computes them once. Files live in ``$GEARPUMP_CACHE`` (default
-``~/.cache/gearpump``) under ``lp-tables/``, named ``KEY.npz`` after a hash of every input
-(:func:`gearpump.lp.tables.tables_key`).
+``~/.cache/gearpump``) under ``lp-tables/``.
+
+An entry is keyed by two content hashes, nothing bumped by hand:
+
+- the *inputs* (:func:`tables_key`): every argument of
+  :func:`gearpump.lp.tables.build_cycle_tables` that changes the tables (all fields of the
+  gear pair, the port angles, the groove outline coordinates, the angular step, the flank
+  points); it names the file, ``KEY.npz``;
+- the *builders* (:func:`builders_hash`): the package version and the source text of every
+  gearpump module that :mod:`gearpump.lp.tables` imports, directly or not, function-level
+  imports included (:func:`builder_modules`): an edit to the code that builds the tables
+  changes it, and the entry it finds under its name is then stale.
 
 Format (:data:`CACHE_FORMAT`): an uncompressed NumPy ``.npz`` without pickles holding one
-array per :class:`~gearpump.lp.tables.CycleTables` field plus three strings: ``_format``,
-``_key`` (the input hash the entry was built for) and ``_checksum`` (SHA-256 of every field's
-name, dtype, shape and bytes). An entry is used only if it reads, its format and key are the
-expected ones, its checksum holds and its arrays have the shapes of its own frame and tooth
-counts. Anything else (a truncated, empty or damaged file, another geometry's tables copied
-under this name, edited values) is reported in one line on stderr, rebuilt and replaced.
+array per :class:`~gearpump.lp.tables.CycleTables` field plus four strings: ``_format``,
+``_key`` (the input hash the entry was built for), ``_builders`` (the builder hash it was
+built with) and ``_checksum`` (SHA-256 of every field's name, dtype, shape and bytes). An
+entry is used only if it reads, its format, key and builders are the expected ones, its
+checksum holds and its arrays have the shapes of its own frame and tooth counts. Anything
+else (a truncated, empty or damaged file, another geometry's tables copied under this name,
+an entry built by other code, edited values) is reported in one line on stderr, rebuilt and
+replaced: a stale entry is overwritten in place, never used and never left to pile up.
 
 Entries are written atomically (:func:`gearpump.atomic_files.replace_file_bytes`): two processes
 building the same entry at once both succeed, and the last rename wins with identical content.
@@ -22,20 +34,29 @@ disk) costs one warning line per run, and the tables are computed without it.
 
 from __future__ import annotations
 
+import ast
 import hashlib
+import importlib.metadata
 import io
+import json
 import os
 import sys
 import tempfile
 from dataclasses import fields
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
 from gearpump.atomic_files import remove_stale_parts, replace_file_bytes
-from gearpump.lp.tables import CycleTables, build_cycle_tables, tables_key
+from gearpump.lp.tables import CycleTables, build_cycle_tables
 
-CACHE_FORMAT = "gearpump-lp-tables-1"
+CACHE_FORMAT = "gearpump-lp-tables-2"
+
+#: the module whose (transitive) imports build the tables
+BUILDER_ROOT = "gearpump.lp.tables"
+
+_PACKAGE_DIR = Path(__file__).resolve().parents[1]
 
 #: set in the environment once the unusable-cache warning is shown, so that worker processes
 #: started afterwards do not repeat it
@@ -44,6 +65,99 @@ _WARNED_ENV = "_GEARPUMP_CACHE_WARNED"
 
 class CacheEntryError(Exception):
     """A cache entry that must not be used; the message says why."""
+
+
+def _module_path(name: str) -> Path | None:
+    """Source file of the gearpump module ``name`` (None if it is not a module file)."""
+    parts = name.split(".")[1:]
+    base = _PACKAGE_DIR.joinpath(*parts)
+    for path in (base.with_suffix(".py"), base / "__init__.py"):
+        if path.is_file():
+            return path
+    return None
+
+
+def _source_of(name: str) -> bytes:
+    """The source text of a builder module (the input of the builder hash)."""
+    return _module_path(name).read_bytes()
+
+
+def _imported_modules(name: str) -> set[str]:
+    """The gearpump modules that module ``name`` imports anywhere in its text."""
+    found = set()
+    for node in ast.walk(ast.parse(_module_path(name).read_bytes())):
+        if isinstance(node, ast.Import):
+            candidates = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            candidates = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+        else:
+            continue
+        for candidate in candidates:
+            parts = candidate.split(".")
+            # a package's import also loads its __init__: count every prefix
+            for k in range(2, len(parts) + 1):
+                prefix = ".".join(parts[:k])
+                if parts[0] == "gearpump" and _module_path(prefix) is not None:
+                    found.add(prefix)
+    return found
+
+
+@lru_cache(maxsize=1)
+def builder_modules() -> tuple[str, ...]:
+    """Every gearpump module that :data:`BUILDER_ROOT` imports, directly or not (sorted)."""
+    seen, todo = set(), [BUILDER_ROOT]
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        todo.extend(_imported_modules(name) - seen)
+    return tuple(sorted(seen))
+
+
+def _package_version() -> str:
+    try:
+        return importlib.metadata.version("gearpump")
+    except importlib.metadata.PackageNotFoundError:
+        return "not installed"
+
+
+def builders_hash() -> str:
+    """Hash of the package version and the source of every module that builds the tables."""
+    digest = hashlib.sha256(f"gearpump {_package_version()}\n".encode())
+    for name in builder_modules():
+        digest.update(f"{name}\n".encode())
+        digest.update(hashlib.sha256(_source_of(name)).digest())
+    return digest.hexdigest()[:20]
+
+
+def _canonical(value):
+    """A JSON-able, exact form of a table input (floats by repr, outlines as coordinates)."""
+    if hasattr(value, "exterior"):                      # a shapely Polygon
+        return [list(map(float, xy)) for xy in value.exterior.coords]
+    if isinstance(value, dict):
+        return {str(k): _canonical(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_canonical(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _canonical(value.tolist())
+    if isinstance(value, (bool, int, float, str)) or value is None:
+        return value
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"no canonical form for {type(value).__name__}")
+
+
+def tables_key(pair, outlet_angle: float, inlet_angle: float, grooves, angular_step: float,
+               flank_points: int) -> str:
+    """Hash of every input of :func:`~gearpump.lp.tables.build_cycle_tables` that changes
+    the tables: the gear pair's fields, port angles [rad], groove outlines [m], the angular
+    step [rad] and the flank points [-]; the entry's file name."""
+    payload = {"pair": {f.name: _canonical(getattr(pair, f.name)) for f in fields(pair)},
+               "outlet": outlet_angle, "inlet": inlet_angle, "grooves": _canonical(grooves),
+               "step": angular_step, "flank_points": flank_points}
+    text = json.dumps(payload, sort_keys=True, allow_nan=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
 def cache_dir() -> Path:
@@ -88,10 +202,12 @@ def _checksum(arrays: dict) -> str:
     return digest.hexdigest()
 
 
-def _entry_bytes(tables: CycleTables, key: str) -> bytes:
+def _entry_bytes(tables: CycleTables, key: str, builders: str | None = None) -> bytes:
+    """The file of an entry for inputs ``key`` built by ``builders`` (default: this code)."""
     arrays = {f.name: np.asarray(getattr(tables, f.name)) for f in fields(tables)}
     buffer = io.BytesIO()
     np.savez(buffer, _format=np.array(CACHE_FORMAT), _key=np.array(key),
+             _builders=np.array(builders or builders_hash()),
              _checksum=np.array(_checksum(arrays)), **arrays)
     return buffer.getvalue()
 
@@ -126,7 +242,9 @@ def _check_shapes(t: CycleTables) -> None:
 
 
 def _load(path: Path, key: str) -> CycleTables:
-    """The tables of the entry at ``path``; :class:`CacheEntryError` if it must not be used."""
+    """The tables of the entry at ``path`` for inputs ``key``, built by this code;
+    :class:`CacheEntryError` if it must not be used."""
+    builders = builders_hash()
     names = [f.name for f in fields(CycleTables)]
     try:
         # read whole into memory: np.load leaves the file open when a damaged zip fails
@@ -138,6 +256,10 @@ def _load(path: Path, key: str) -> CycleTables:
                 raise CacheEntryError(f"has format {str(data['_format'])!r}")
             if str(data["_key"]) != key:
                 raise CacheEntryError(f"was built for other inputs (key {str(data['_key'])})")
+            built = str(data["_builders"]) if "_builders" in present else "unknown"
+            if built != builders:
+                raise CacheEntryError(f"is stale: built by other code (builders {built}, now "
+                                      f"{builders})")
             missing = [n for n in names if n not in present]
             if missing:
                 raise CacheEntryError(f"lacks {', '.join(missing)}")
@@ -163,19 +285,22 @@ def _save(path: Path, tables: CycleTables, key: str) -> None:
 
 
 def cached_cycle_tables(pair, pump, grooves, use_cache: bool = True,
-                        progress: bool = False) -> CycleTables:
-    """The tables of ``pump``'s geometry, from the cache when a valid entry is there."""
+                        progress: bool = False, workers: int = 1) -> CycleTables:
+    """The tables of ``pump``'s geometry, from the cache when a valid entry is there; a build
+    runs on ``workers`` processes (1: no pool)."""
     step = pump.kinematics.angular_step
     points = pump.kinematics.flank_points
     casing = pump.casing
 
     def build():
         return build_cycle_tables(pair, casing.outlet_port_angle, casing.inlet_port_angle,
-                                  grooves, step, flank_points=points, progress=progress)
+                                  grooves, step, flank_points=points, progress=progress,
+                                  workers=workers)
 
     if not use_cache or not check_cache_usable():
         return build()
-    key = tables_key(pair, casing, step, points)
+    key = tables_key(pair, casing.outlet_port_angle, casing.inlet_port_angle, grooves, step,
+                     points)
     path = cache_dir() / f"{key}.npz"
     if os.path.lexists(path):
         try:

@@ -25,8 +25,6 @@ Lengths [m], areas [m^2], angles [rad].
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 from dataclasses import dataclass, fields
 
@@ -39,8 +37,6 @@ from gearpump.kinematics.analysis import with_minimum_backlash
 from gearpump.kinematics.mesh_frame import build_templates
 from gearpump.kinematics.sweep import check_double_contact_resolved
 from gearpump.lp.mesh_cells import analyse_frame, port_arcs
-
-TABLES_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -176,31 +172,18 @@ def cycle_frames(driving_teeth: int, angular_step: float) -> int:
     return max(8, int(round(2 * math.pi / driving_teeth / angular_step)))
 
 
-def tables_key(pair: GearPair, casing, angular_step: float, flank_points: int) -> str:
-    """A hash of everything the tables depend on (for the on-disk cache)."""
-    payload = {
-        "version": TABLES_VERSION, "pair": pair.to_dict(), "step": angular_step,
-        "flank_points": flank_points, "outlet": casing.outlet_port_angle,
-        "inlet": casing.inlet_port_angle,
-        "grooves": None if casing.relief_grooves is None else casing.relief_grooves.model_dump(),
-    }
-    text = json.dumps(payload, sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()[:20]
-
-
 def _frames_chunk(job):
     tpl, arcs, grooves, thetas = job
     return [analyse_frame(tpl, t, arcs, grooves) for t in thetas]
 
 
 def _all_frames(tpl, arcs, grooves, n, step, progress, workers):
-    """The frame analyses in order, on ``workers`` processes (all cores by default)."""
-    import os
-
+    """The frame analyses in order, on ``workers`` processes (the caller chooses; inside a
+    worker of a pool always one: pools never nest)."""
     from gearpump.parallel import in_worker, map_in_processes
 
     thetas = [i * step for i in range(n)]
-    workers = workers or (os.cpu_count() or 1)
+    workers = max(1, int(workers))
     if in_worker():
         workers = 1          # already a worker of a sweep: the cores are taken
     if workers <= 1 or n < 60:
@@ -223,8 +206,11 @@ def _all_frames(tpl, arcs, grooves, n, step, progress, workers):
 
 def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
                        grooves: tuple | None, angular_step: float, flank_points: int = 120,
-                       progress: bool = False, workers: int | None = None) -> CycleTables:
+                       progress: bool = False, workers: int = 1) -> CycleTables:
     """Sweep one mesh cycle and tabulate the CV geometry.
+
+    ``workers``: processes for the frame analyses (1: in this process, no pool); the CLI and
+    the studies choose it, e.g. ``os.cpu_count()``.
 
     ``grooves``: (outlet polygon, inlet polygon) as shapely Polygons in the pump frame, or None.
     """

@@ -188,8 +188,10 @@ def lp_budget(pump: PumpInput, frames: int | None = None) -> dict:
 def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None = None,
              use_cache: bool = True, initial: np.ndarray | None = None,
              sequencing: bool = True, initial_load: float | None = None,
-             eccentricity: np.ndarray | None = None) -> LPSolution:
+             eccentricity: np.ndarray | None = None, workers: int = 1) -> LPSolution:
     """Run the LP model of ``pump`` at its operating point to the periodic steady state.
+
+    ``workers``: processes that build the geometry tables when they are not cached (1: none).
 
     With ``sequencing`` (and an angular step finer than :data:`COARSE_STEP`) the periodic
     state is first found on the coarse step and its frame-0 pressures start the fine run:
@@ -204,7 +206,8 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
         coarse = pump.model_copy(update={"kinematics": pump.kinematics.model_copy(
             update={"angular_step": COARSE_STEP})})
         try:
-            first = solve_lp(coarse, progress=progress, use_cache=use_cache, sequencing=False)
+            first = solve_lp(coarse, progress=progress, use_cache=use_cache, sequencing=False,
+                             workers=workers)
         except InputError as exc:  # the coarse step cannot resolve this mesh: start cold
             if exc.key != "kinematics.angular_step":
                 raise
@@ -224,7 +227,8 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
     grooves = relief_groove_polygons(pump, pair)
     t_tables0 = time.perf_counter()
     if tables is None:
-        tables = cached_cycle_tables(pair, pump, grooves, use_cache=use_cache, progress=progress)
+        tables = cached_cycle_tables(pair, pump, grooves, use_cache=use_cache, progress=progress,
+                                     workers=workers)
     t_tables = time.perf_counter() - t_tables0 + lp_pre
     oil = oil_state(pump.oil, op.temperature, op.inlet_pressure)
     disp = displacement_closed_form(pair)
@@ -422,13 +426,13 @@ def accept_solution(sol: LPSolution, pump: PumpInput, pressure_match: float | No
             "operating.inlet_pressure")
 
 
-def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True):
+def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True, workers: int = 1):
     """The LP model at the pump file's operating point, as an
     :class:`~gearpump.results.lp.LPResult`. Refuses to return a result that is not finite."""
     from gearpump.results.lp import LPResult
 
     t0 = time.perf_counter()
-    sol = solve_lp(pump, progress=progress, use_cache=use_cache)
+    sol = solve_lp(pump, progress=progress, use_cache=use_cache, workers=workers)
     result = LPResult.from_solution(sol, pump)
     result.dataset.attrs["wall_time_s"] = time.perf_counter() - t0
     for name, value in lp_budget(pump, sol.tables.n_steps).items():

@@ -172,9 +172,10 @@ def _to_grid(values, n_new):
 
 
 def run_micromotion(pump: PumpInput, progress: bool = False,
-                    use_cache: bool = True) -> MicromotionResult:
+                    use_cache: bool = True, workers: int = 1) -> MicromotionResult:
     """The coupled solution. With a step finer than 0.75 deg the coupling iterates on a 1 deg
-    grid first (cheap), then on the fine grid from the interpolated positions."""
+    grid first (cheap), then on the fine grid from the interpolated positions. ``workers``:
+    processes that build the geometry tables when they are not cached (1: none)."""
     from gearpump.fluid.properties import oil_state
     from gearpump.results.lp import LPResult
 
@@ -194,15 +195,16 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
     if pump.kinematics.angular_step < math.radians(0.75):
         coarse_pump = pump.model_copy(update={"kinematics": pump.kinematics.model_copy(
             update={"angular_step": math.radians(1.0)})})
-        coarse = run_micromotion(coarse_pump, use_cache=use_cache)
+        coarse = run_micromotion(coarse_pump, use_cache=use_cache, workers=workers)
         # the centred fine run starts from the coarse centred state (no second coarse run)
         sol = solve_lp(pump, progress=progress, initial=coarse.centred_start[0],
-                       initial_load=coarse.centred_start[1], use_cache=use_cache)
+                       initial_load=coarse.centred_start[1], use_cache=use_cache,
+                       workers=workers)
         ecc = _to_grid(coarse.eccentricity, sol.tables.n_steps)
         it = coarse.iterations
         start = ecc
     else:
-        sol = solve_lp(pump, progress=progress, use_cache=use_cache)
+        sol = solve_lp(pump, progress=progress, use_cache=use_cache, workers=workers)
         ecc = np.zeros((sol.tables.n_steps, 2, 2))
     centred = LPResult.from_solution(sol, pump)
     centred_start = (sol.pressures[0].copy(), sol.load_k)

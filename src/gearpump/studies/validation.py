@@ -3,7 +3,7 @@ pumps, each with its measured clearances, tested at several speeds and pressures
 
 Each row of the test table is simulated with its own clearances and operating point; the
 predicted volumetric efficiency is compared with the measured one,
-:math:`\\eta_v = Q/(D\\,n)`. The rows run in parallel on all cores (processes), and a
+:math:`\\eta_v = Q/(D\\,n)`. The rows run on the processes the caller gives (the CLI: all cores), and a
 sensitivity study gives :math:`\\partial\\eta_v/\\partial c` for each clearance by central
 differences at the pump file's nominal clearances.
 
@@ -15,7 +15,6 @@ Table columns (units in the headers, :mod:`gearpump.config.tables`): ``sample``,
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 
@@ -75,35 +74,37 @@ def pumps_for_rows(pump: PumpInput, table: dict, path) -> list[PumpInput]:
 
 
 def _eta(job):
-    pump, micromotion = job
+    pump, micromotion, workers = job
     if micromotion:
         from gearpump.studies.micromotion import run_micromotion
 
-        d = run_micromotion(pump).result.to_dict()
+        d = run_micromotion(pump, workers=workers).result.to_dict()
     else:
         from gearpump.studies.lp import run_lp
 
-        d = run_lp(pump).to_dict()
+        d = run_lp(pump, workers=workers).to_dict()
     return d["volumetric_efficiency"]
 
 
-def predict(pumps, micromotion: bool = False, workers: int | None = None, progress: bool = False):
-    """Predicted eta_v of each pump, in parallel processes (one per core by default); the
-    workers die with this process (:mod:`gearpump.parallel`)."""
+def predict(pumps, micromotion: bool = False, workers: int = 1, progress: bool = False):
+    """Predicted eta_v of each pump, on ``workers`` processes (1: in turn, in this process,
+    where a single row builds its tables on them); the workers die with this process
+    (:mod:`gearpump.parallel`)."""
     from gearpump.lp.cache import check_cache_usable
     from gearpump.parallel import map_in_processes
 
-    jobs = [(p, micromotion) for p in pumps]
-    workers = workers or min(len(jobs), os.cpu_count() or 1)
-    if workers <= 1 or len(jobs) <= 1:
-        return np.array([_eta(j) for j in jobs])
+    if int(workers) <= 1 or len(pumps) <= 1:
+        # in turn; a single row builds its tables on the processes it was given
+        return np.array([_eta((p, micromotion, max(1, int(workers)))) for p in pumps])
+    workers = min(int(workers), len(pumps))
+    jobs = [(p, micromotion, 1) for p in pumps]
     check_cache_usable()     # one warning here, not one per worker, if the cache is unusable
     return np.array(map_in_processes(_eta, jobs, workers, progress=progress, desc="validation",
                                      unit="point"))
 
 
 def run_validation(pump: PumpInput, path, micromotion: bool = False, progress: bool = False,
-                   workers: int | None = None):
+                   workers: int = 1):
     """Predicted against measured eta_v for every row, error statistics and the sensitivity
     of eta_v to each clearance; returns a :class:`~gearpump.results.validation.ValidationResult`."""
     from gearpump.results.validation import ValidationResult
