@@ -113,7 +113,8 @@ def run(args) -> int:
                          f"pressure {pump.operating.inlet_pressure / 1e5:.5g} bar")
     result = run_sweep(pump, speeds, pressures, trap=args.trap,
                        progress=show_progress() and not args.json,
-                       speed_key="--speeds" if given_speeds else "operating.speed")
+                       speed_key="--speeds" if given_speeds else "operating.speed",
+                       trap_key="--trap")
     written = []
     if args.out:
         written.append(result.save(args.out))

@@ -67,13 +67,18 @@ def parameters_from_input(pump: PumpInput, pair: GearPair) -> DynamicParameters:
         drag=(d.drag_a1, d.drag_a2, d.drag_a3))
 
 
-def trapped_law(pump: PumpInput, case: str | None = None) -> TrappedPressureLaw:
-    """The peak-overpressure law named by ``case`` (default: the pump file's choice)."""
-    name = pump.dynamics.trapped_pressure if case is None else case
+def trapped_law(pump: PumpInput, case: str | None = None,
+                case_key: str = "trap") -> TrappedPressureLaw:
+    """The peak-overpressure law named by ``case`` (default: the pump file's choice);
+    ``case_key`` names where ``case`` came from (the edge passes its own name), for the
+    refusal of an unknown case."""
+    if case is None:
+        case, case_key = pump.dynamics.trapped_pressure, "dynamics.trapped_pressure"
+    name = case
     if name == "none":
         return TrappedPressureLaw()
     if name not in pump.dynamics.trap_cases:
-        raise InputError("--trap", name, "must be none or one of "
+        raise InputError(case_key, name, "must be none or one of "
                          + ", ".join(sorted(pump.dynamics.trap_cases)))
     c = pump.dynamics.trap_cases[name]
     return TrappedPressureLaw(kind=c.kind, overpressure=c.overpressure, slope=c.slope,

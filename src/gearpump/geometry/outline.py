@@ -10,11 +10,14 @@ closed-form envelope of the rack (:func:`trochoid_fillet`). Lengths [m], angles 
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from gearpump.geometry.gear_pair import GearPair
 from gearpump.geometry.generation import generate_from_rack, rack_half_outline, to_tooth_frame
+
+if TYPE_CHECKING:             # annotations only: gear_pair imports this module (via undercut)
+    from gearpump.geometry.gear_pair import GearPair
 
 
 def involute_flank(pair: GearPair, gear: int, radius):

@@ -46,15 +46,17 @@ def run_modal(pump: PumpInput, speeds_rpm=None) -> ModalResult:
 
 
 def run_sweep(pump: PumpInput, speeds_rpm, outlet_pressures, trap: str | None = None,
-              progress: bool = False, speed_key: str = "operating.speed") -> SweepResult:
+              progress: bool = False, speed_key: str = "operating.speed",
+              trap_key: str = "trap") -> SweepResult:
     """Forced response over speeds [rpm] x outlet pressures [Pa, absolute].
 
     ``speed_key`` names where the speeds came from (``"--speeds"`` from the CLI), for the
-    refusal of a point too slow for the explicit integrator.
+    refusal of a point too slow for the explicit integrator; ``trap_key`` where ``trap``
+    came from (``"--trap"`` from the CLI), for the refusal of an unknown trap case.
     """
     t0 = time.perf_counter()
     model = build_model(pump)
-    law = trapped_law(pump, trap)
+    law = trapped_law(pump, trap, trap_key)
     speeds_rpm = np.asarray(speeds_rpm, dtype=float)
     pressures = np.asarray(outlet_pressures, dtype=float)
     setups = []
