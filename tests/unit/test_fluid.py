@@ -101,3 +101,24 @@ def test_vapour_pressure_floor():
     oil = OILS["VG32"]
     assert density(oil, -5e5, 320.0) == density(oil, oil.vapour_pressure, 320.0)
     assert bulk_modulus(oil, 0.0, 320.0) == bulk_modulus(oil, oil.vapour_pressure, 320.0)
+
+
+@pytest.mark.parametrize("name", sorted(OILS))
+def test_the_compiled_density_kernel_is_the_tait_law_of_fluid_oil(name):
+    """Two implementations of one law: the solver's compiled kernel, fed the law array that
+    oil_state packs, against the numpy Tait density and bulk modulus of fluid.oil."""
+    from gearpump.config.schema import OilInput
+    from gearpump.fluid.density_kernel import density as kernel
+    from gearpump.fluid.properties import oil_state
+
+    t = 273.15 + 50.0
+    state = oil_state(OilInput(model=name), t, 101325.0)
+    for p in (101325.0, 50e5, 300e5):
+        rho, drho = kernel(p, state.law)
+        assert rho == pytest.approx(float(density(OILS[name], p, t)), rel=1e-12)
+        # K = rho dp/drho, so drho/dp = rho / K
+        assert drho == pytest.approx(rho / float(bulk_modulus(OILS[name], p, t)), rel=1e-10)
+    # below the floor: the mixture density falls linearly to zero at P = 0
+    floor = state.floor_pressure
+    assert kernel(0.5 * floor, state.law)[0] == pytest.approx(
+        0.5 * kernel(floor, state.law)[0], rel=1e-12)

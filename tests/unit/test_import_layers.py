@@ -224,3 +224,28 @@ def test_function_level_and_package_imports_are_seen():
     import of gearpump.geometry.gear_pair also runs gearpump.geometry's __init__."""
     assert "gearpump.parallel" in GRAPH["gearpump.lp.tables"]
     assert "gearpump.geometry" in GRAPH["gearpump.lp.tables"]
+
+
+#: how each layer shows in the README's "Layout" block (first mention)
+README_TOKENS = {"foundation": "errors.py", "numerics": "numerics/", "config": "config/",
+                 "geometry": "geometry/", "kinematics": "kinematics/", "physics": "fluid/",
+                 "plotting": "plotting/", "results": "results/", "studies": "studies/",
+                 "facade": "__init__.py", "cli": "cli/"}
+
+
+def _readme_layout() -> str:
+    text = (PACKAGE.parents[1] / "README.md").read_text(encoding="utf-8")
+    section = text.split("## Layout", 1)[1].split("\n## ", 1)[0]
+    return section.split("```", 2)[1]
+
+
+def test_the_readme_layout_lists_the_layers_in_the_code_order():
+    block = _readme_layout()
+    positions = [block.index(README_TOKENS[layer]) for layer, _ in LAYERS]
+    assert positions == sorted(positions)
+    for _, packages in LAYERS:                      # every package and module is named
+        for package in packages:
+            if package:
+                assert f"{package}/" in block or f"{package}.py" in block, package
+    on_disk = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").exists()}
+    assert on_disk == {p for _, ps in LAYERS for p in ps if p and (PACKAGE / p).is_dir()}
