@@ -78,14 +78,16 @@ def _module_path(name: str) -> Path | None:
 
 
 def _source_of(name: str) -> bytes:
-    """The source text of a builder module (the input of the builder hash)."""
-    return _module_path(name).read_bytes()
+    """The source text of a builder module (the input of the builder hash); empty where an
+    installation ships no source (the package version still counts)."""
+    path = _module_path(name)
+    return b"" if path is None else path.read_bytes()
 
 
 def _imported_modules(name: str) -> set[str]:
     """The gearpump modules that module ``name`` imports anywhere in its text."""
     found = set()
-    for node in ast.walk(ast.parse(_module_path(name).read_bytes())):
+    for node in ast.walk(ast.parse(_source_of(name))):
         if isinstance(node, ast.Import):
             candidates = [a.name for a in node.names]
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
