@@ -3,8 +3,8 @@ pumps, each with its measured clearances, tested at several speeds and pressures
 
 Each row of the test table is simulated with its own clearances and operating point; the
 predicted volumetric efficiency is compared with the measured one,
-:math:`\\eta_v = Q/(D\\,n)`. The rows run on the processes the caller gives (the CLI: all cores), and a
-sensitivity study gives :math:`\\partial\\eta_v/\\partial c` for each clearance by central
+:math:`\\eta_v = Q/(D\\,n)`. The rows run on the processes the caller gives (the CLI: every
+core), and a sensitivity study gives :math:`\\partial\\eta_v/\\partial c` for each clearance by central
 differences at the pump file's nominal clearances.
 
 Table columns (units in the headers, :mod:`gearpump.config.tables`): ``sample``,
@@ -87,9 +87,9 @@ def _eta(job):
 
 
 def predict(pumps, micromotion: bool = False, workers: int = 1, progress: bool = False):
-    """Predicted eta_v of each pump, on ``workers`` processes (1: in turn, in this process,
-    where a single row builds its tables on them); the workers die with this process
-    (:mod:`gearpump.parallel`)."""
+    """Predicted eta_v of each pump, the rows spread over ``workers`` processes (1: in turn, in
+    this process; a single row gets the workers for its table build instead); the workers
+    die with this process (:mod:`gearpump.parallel`)."""
     from gearpump.lp.cache import check_cache_usable
     from gearpump.parallel import map_in_processes
 
