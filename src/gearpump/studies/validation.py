@@ -4,8 +4,8 @@ pumps, each with its measured clearances, tested at several speeds and pressures
 Each row of the test table is simulated with its own clearances and operating point; the
 predicted volumetric efficiency is compared with the measured one,
 :math:`\\eta_v = Q/(D\\,n)`. The rows run on the processes the caller gives (the CLI: every
-core), and a sensitivity study gives :math:`\\partial\\eta_v/\\partial c` for each clearance by central
-differences at the pump file's nominal clearances.
+core), and a sensitivity study gives :math:`\\partial\\eta_v/\\partial c` for each clearance
+by central differences at the pump file's nominal clearances.
 
 Table columns (units in the headers, :mod:`gearpump.config.tables`): ``sample``,
 ``radial_clearance_1``, ``radial_clearance_2``, ``lateral_clearance``, ``speed``,
