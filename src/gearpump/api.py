@@ -120,7 +120,8 @@ def run_geometry(pump: PumpInput, progress: bool = False) -> GeometryResult:
     return run(pump, progress=progress)
 
 
-def run_lp(pump: PumpInput, use_cache: bool = True, progress: bool = False) -> LPResult:
+def run_lp(pump: PumpInput, use_cache: bool = True, progress: bool = False,
+           workers: int = 1) -> LPResult:
     """Solve the lumped-parameter fluid model at the pump's operating point (thesis §3.5-3.7).
 
     Parameters
@@ -131,6 +132,9 @@ def run_lp(pump: PumpInput, use_cache: bool = True, progress: bool = False) -> L
         Read the geometry tables from ``$GEARPUMP_CACHE`` when present.
     progress : bool
         Show progress bars on stderr.
+    workers : int
+        Processes that build the geometry tables when they are not cached (1: none; the CLI
+        uses every core).
 
     Returns
     -------
@@ -145,7 +149,7 @@ def run_lp(pump: PumpInput, use_cache: bool = True, progress: bool = False) -> L
     """
     from gearpump.studies.lp import run_lp as run
 
-    return run(pump, progress=progress, use_cache=use_cache)
+    return run(pump, progress=progress, use_cache=use_cache, workers=workers)
 
 
 def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
@@ -184,7 +188,7 @@ def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
 
 
 def run_micromotion(pump: PumpInput, use_cache: bool = True,
-                    progress: bool = False) -> MicromotionResult:
+                    progress: bool = False, workers: int = 1) -> MicromotionResult:
     """Solve the LP model coupled with the gear-centre motion on the journal bearings.
 
     Parameters
@@ -195,6 +199,8 @@ def run_micromotion(pump: PumpInput, use_cache: bool = True,
         Read the geometry tables from ``$GEARPUMP_CACHE`` when present.
     progress : bool
         Show progress bars on stderr.
+    workers : int
+        Processes that build the geometry tables when they are not cached (1: none).
 
     Returns
     -------
@@ -204,11 +210,11 @@ def run_micromotion(pump: PumpInput, use_cache: bool = True,
     """
     from gearpump.studies.micromotion import run_micromotion as run
 
-    return run(pump, progress=progress, use_cache=use_cache).result
+    return run(pump, progress=progress, use_cache=use_cache, workers=workers).result
 
 
 def run_validation(pump: PumpInput, tests_path: str | Path, micromotion: bool = False,
-                   workers: int | None = 1, progress: bool = False) -> ValidationResult:
+                   workers: int = 1, progress: bool = False) -> ValidationResult:
     """Compare predicted and measured volumetric efficiency for each row of a test CSV.
 
     Parameters
@@ -219,8 +225,8 @@ def run_validation(pump: PumpInput, tests_path: str | Path, micromotion: bool = 
         CSV with units in the headers (see ``gearpump validate --help``).
     micromotion : bool
         Couple the gear micromotion in every prediction.
-    workers : int or None
-        Worker processes; ``None`` uses one per core.
+    workers : int
+        Worker processes (1: the rows in turn, in this process).
     progress : bool
         Show a progress bar on stderr.
 
@@ -315,7 +321,7 @@ def run_dynamics(pump: PumpInput, speeds_rpm: Sequence[float] | None = None,
         raise InputError("speeds_rpm", f"{speeds.size} speeds", f"with {pressures.size} pressures "
                          f"makes {speeds.size * pressures.size} points; at most {MAX_POINTS}")
     return run_sweep(pump, speeds, pressures, trap=trap, progress=progress,
-                     speed_key="speeds_rpm" if given else "operating.speed")
+                     speed_key="speeds_rpm" if given else "operating.speed", trap_key="trap")
 
 
 def _checked_speeds(values, key: str) -> np.ndarray:

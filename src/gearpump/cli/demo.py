@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from gearpump.cli.common import show_progress
+from gearpump.parallel import all_cores
 
 DEMO_PUMPS = ("ch2_table1.toml", "ch3_table6.toml")
 
@@ -64,7 +65,7 @@ def _lp_section(out: Path, overrides) -> list[str]:
     from gearpump.api import load_pump, run_lp
 
     pump = load_pump(example_path(DEMO_LP_PUMP), overrides=overrides)
-    result = run_lp(pump, progress=show_progress())
+    result = run_lp(pump, progress=show_progress(), workers=all_cores())
     files = [result.save(out / "ch3_lp.nc")]
     files += result.plot_files(out / "ch3_lp_pressures.png")
     d = result.summary()

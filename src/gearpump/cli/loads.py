@@ -8,6 +8,7 @@ from gearpump.cli.common import (
     print_json_with_files,
     show_progress,
 )
+from gearpump.parallel import all_cores
 
 
 def register(subparsers):
@@ -27,7 +28,7 @@ def run(args) -> int:
     from gearpump.api import LOAD_METHODS, run_loads, run_lp
 
     pump = checked_outputs_then_pump(args, args.file)
-    lp = run_lp(pump, progress=show_progress() and not args.json)
+    lp = run_lp(pump, progress=show_progress() and not args.json, workers=all_cores())
     result = run_loads(lp, method=args.method)
     written = []
     if args.out:

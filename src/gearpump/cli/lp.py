@@ -10,6 +10,7 @@ from gearpump.cli.common import (
     print_json_with_files,
     show_progress,
 )
+from gearpump.parallel import all_cores
 
 
 def register(subparsers):
@@ -41,10 +42,10 @@ def run(args) -> int:
               f"frames, {b['max_newton_iterations']:.3g} Newton iterations", file=sys.stderr)
     if args.micromotion:
         result = run_micromotion(pump, progress=show_progress() and not args.json,
-                                 use_cache=not args.no_cache)
+                                 use_cache=not args.no_cache, workers=all_cores())
     else:
         result = run_lp(pump, progress=show_progress() and not args.json,
-                        use_cache=not args.no_cache)
+                        use_cache=not args.no_cache, workers=all_cores())
     written = []
     if args.out:
         written.append(result.save(args.out))

@@ -8,6 +8,7 @@ from gearpump.cli.common import (
     print_json_with_files,
     show_progress,
 )
+from gearpump.parallel import all_cores
 
 
 def register(subparsers):
@@ -27,7 +28,7 @@ def run(args) -> int:
     from gearpump.api import run_validation
 
     pump = checked_outputs_then_pump(args, args.file)
-    result = run_validation(pump, args.tests, micromotion=args.micromotion, workers=None,
+    result = run_validation(pump, args.tests, micromotion=args.micromotion, workers=all_cores(),
                             progress=show_progress() and not args.json)
     written = []
     if args.out:

@@ -15,21 +15,13 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from gearpump.config.schema import PumpInput, RuleViolation, field_hint
+from gearpump.config.diagnostics import MISSING, first_input_error
+from gearpump.config.schema import PumpInput
 from gearpump.errors import InputError
 
 __all__ = ["MISSING", "apply_overrides", "load_pump_file", "pump_from_dict", "replace_si"]
 
 
-class _Missing:
-    """The value shown for a key that is missing."""
-
-    def __repr__(self) -> str:
-        return "<missing>"
-
-
-MISSING = _Missing()
-"""Stand-in value of an :class:`InputError` about a missing key (shows as ``<missing>``)."""
 
 _SET_SYNTAX = 'expected dotted.key=value, e.g. gears.facewidth="30 mm"'
 
@@ -121,7 +113,7 @@ def pump_from_dict(raw: Mapping, source: str = "<dict>") -> PumpInput:
     try:
         return PumpInput.model_validate(data, context={"from_file": True, "source": source})
     except ValidationError as error:
-        raise _first_input_error(error, data) from None
+        raise first_input_error(error, data, PumpInput) from None
 
 
 def replace_si(pump: PumpInput, updates: Mapping[str, object]) -> PumpInput:
@@ -133,17 +125,7 @@ def replace_si(pump: PumpInput, updates: Mapping[str, object]) -> PumpInput:
     InputError
         On the dotted key of the first broken rule.
     """
-    data = pump.model_dump(exclude_none=True)
-    for dotted, value in updates.items():
-        parts = dotted.split(".")
-        table = data
-        for part in parts[:-1]:
-            table = table.setdefault(part, {})
-        table[parts[-1]] = value
-    try:
-        return PumpInput.model_validate(data)
-    except ValidationError as error:
-        raise _first_input_error(error, data) from None
+    return pump.replace(updates)
 
 
 def apply_overrides(raw: Mapping, overrides: Iterable[str]) -> dict:
@@ -195,71 +177,3 @@ def _override_value(text: str, override: str = "") -> object:
     return parsed["value"]
 
 
-# ----------------------------------------------------------------------------- errors
-
-
-def _dotted(location: Iterable[str | int]) -> str:
-    key = ""
-    for segment in location:
-        if isinstance(segment, int):
-            key += f"[{segment}]"
-        else:
-            key += f".{segment}" if key else str(segment)
-    return key
-
-
-def _lookup(raw: object, location: Iterable[str | int]) -> object:
-    """The value as written at ``location``, or :data:`MISSING`.
-
-    A scalar where a list item is looked up stands for every item (a per-gear value written
-    once, e.g. ``radial_clearance = "20 um"``).
-    """
-    node = raw
-    for segment in location:
-        if isinstance(segment, int):
-            if not isinstance(node, (list, tuple)):
-                return node
-            if segment >= len(node):
-                return MISSING
-            node = node[segment]
-        elif isinstance(node, Mapping) and segment in node:
-            node = node[segment]
-        else:
-            return MISSING
-    return node
-
-
-_TYPE_RULES = {
-    "model_type": "must be a table (a [section] or an inline table {...})",
-    "model_attributes_type": "must be a table (a [section] or an inline table {...})",
-    "dict_type": "must be a table (a [section] or an inline table {...})",
-    "tuple_type": "must be a list [...]",
-    "list_type": "must be a list [...]",
-    "string_type": 'must be a text string in quotes, e.g. "my pump"',
-}
-
-
-def _first_input_error(error: ValidationError, raw: Mapping) -> InputError:
-    """Turn the first pydantic error into one :class:`InputError` on the dotted key."""
-    detail = error.errors(include_url=False)[0]
-    location = tuple(detail["loc"])
-    kind = detail["type"]
-    cause = (detail.get("ctx") or {}).get("error")
-    if isinstance(cause, RuleViolation):
-        location += cause.path
-        rule = cause.rule
-    elif kind == "missing":
-        hint = field_hint(location)
-        rule = "required key is missing" + (f": {hint}" if hint else "")
-    elif kind == "extra_forbidden":
-        rule = "unknown key"
-    elif kind == "literal_error":
-        rule = f"must be {detail['ctx']['expected']}"
-    elif kind in _TYPE_RULES:
-        rule = _TYPE_RULES[kind]
-    else:
-        rule = detail["msg"].replace("Input should be", "must be").replace("Value error, ", "")
-    value = _lookup(raw, location)
-    if value is MISSING and kind != "missing" and not isinstance(cause, RuleViolation):
-        value = detail.get("input", MISSING)
-    return InputError(_dotted(location) or "FILE", value, rule)

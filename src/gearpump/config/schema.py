@@ -14,21 +14,37 @@ Rules raise :class:`RuleViolation`; the loader turns the first one into a single
 :class:`gearpump.errors.InputError` naming the dotted key.
 """
 
-import difflib
 import math
-from typing import Annotated, Any, ClassVar, Literal
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import (
     AfterValidator,
-    BaseModel,
     BeforeValidator,
-    ConfigDict,
     Field,
+    ValidationError,
     ValidationInfo,
     model_validator,
 )
 
-from gearpump.config.units import describe_unit, pair_items, parse_quantity, to_display
+from gearpump.config.diagnostics import field_hint as _field_hint_in
+from gearpump.config.diagnostics import first_input_error
+from gearpump.config.dynamics_schema import DynamicsInput
+from gearpump.config.lp_schema import BearingsInput, LPInput
+from gearpump.config.validators import (  # noqa: F401  (old names stay importable here)
+    RuleViolation,
+    _Count,
+    _from_file,
+    _is_plain_number,
+    _non_empty,
+    _one_of,
+    _pair,
+    _plain_number,
+    _PlainNumber,
+    _quantity,
+    _Section,
+    _whole_number,
+    _within,
+)
 from gearpump.errors import InputError
 
 __all__ = [
@@ -43,134 +59,6 @@ __all__ = [
     "ReliefGroovesInput",
     "RuleViolation",
 ]
-
-
-class RuleViolation(ValueError):
-    """A rule broken inside a validator.
-
-    ``path`` holds key segments (str for keys, int for list items) to append to the location
-    pydantic reports, for rules checked at model level that concern one field.
-    """
-
-    def __init__(self, rule: str, *path: str | int):
-        super().__init__(rule)
-        self.rule = rule
-        self.path = path
-
-
-# ----------------------------------------------------------------------------- validators
-
-
-def _from_file(info: ValidationInfo) -> bool:
-    return bool(info.context) and bool(info.context.get("from_file"))
-
-
-def _is_plain_number(value: object) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
-def _quantity(unit: str) -> BeforeValidator:
-    """Convert a value with a unit to an SI float in ``unit`` (plain numbers only from Python)."""
-
-    def convert(value: object, info: ValidationInfo) -> float:
-        if _is_plain_number(value) and not _from_file(info):
-            if not math.isfinite(value):
-                raise RuleViolation("must be a finite number")
-            return float(value)
-        try:
-            return parse_quantity(info.field_name or "value", value, unit)
-        except InputError as error:
-            raise RuleViolation(error.rule) from None
-
-    convert.unit = unit  # read by field_hint
-    return BeforeValidator(convert)
-
-
-def _plain_number(value: object) -> float:
-    """A dimensionless number: int or float, never a string."""
-    if isinstance(value, str):
-        raise RuleViolation(
-            "is dimensionless: write a plain number such as 0.25, without a unit or quotes"
-        )
-    if not _is_plain_number(value):
-        raise RuleViolation(f"must be a plain number such as 0.25; got {type(value).__name__}")
-    if not math.isfinite(value):
-        raise RuleViolation("must be a finite number")
-    return float(value)
-
-
-def _whole_number(value: object) -> int:
-    """A count: an int, never a float, bool or string."""
-    if isinstance(value, str):
-        raise RuleViolation(
-            "is a count: write a plain whole number such as 14, without a unit or quotes"
-        )
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise RuleViolation(f"must be a whole number such as 14; got {type(value).__name__}")
-    return value
-
-
-def _pair(allow_scalar: bool) -> BeforeValidator:
-    """Shape a per-gear value into a 2-tuple (driving, driven)."""
-
-    def shape(value: object) -> tuple[object, object]:
-        try:
-            return pair_items("value", value, allow_scalar)
-        except InputError as error:
-            raise RuleViolation(error.rule) from None
-
-    return BeforeValidator(shape)
-
-
-def _within(
-    low: float | None = None,
-    high: float | None = None,
-    *,
-    low_inclusive: bool = False,
-    high_inclusive: bool = False,
-    unit: str | None = None,
-    display_unit: str | None = None,
-) -> AfterValidator:
-    """Range rule; bounds and values are shown in ``display_unit`` when given."""
-
-    def shown(value: float) -> str:
-        if unit and display_unit:
-            return f"{to_display(value, unit, display_unit):.6g} {display_unit}"
-        return f"{value:.6g}"
-
-    if low is not None and high is not None:
-        rule = (f"must lie in {'[' if low_inclusive else '('}{shown(low)}, "
-                f"{shown(high)}{']' if high_inclusive else ')'}")
-    elif low is not None:
-        rule = f"must be {'>=' if low_inclusive else '>'} {shown(low)}"
-    else:
-        rule = f"must be {'<=' if high_inclusive else '<'} {shown(high)}"
-
-    def check(value: float) -> float:
-        above = low is None or (value >= low if low_inclusive else value > low)
-        below = high is None or (value <= high if high_inclusive else value < high)
-        if not (above and below):
-            got = f"; got {shown(value)}" if display_unit else ""
-            raise RuleViolation(rule + got)
-        return value
-
-    return AfterValidator(check)
-
-
-def _one_of(*allowed: int) -> AfterValidator:
-    def check(value: int) -> int:
-        if value not in allowed:
-            raise RuleViolation("must be one of " + ", ".join(str(a) for a in allowed))
-        return value
-
-    return AfterValidator(check)
-
-
-def _non_empty(value: str) -> str:
-    if not value.strip():
-        raise RuleViolation("must not be empty")
-    return value
-
 
 _DEG = math.pi / 180.0
 
@@ -188,8 +76,6 @@ CLEARANCE_PER_MODULE = (1e-5, 0.5)
 #: face width relative to the normal module [-] (gear pumps: about 3 to 30)
 FACEWIDTH_PER_MODULE = (0.5, 100.0)
 GROOVE_DEPTH_PER_MODULE = 20.0
-_PlainNumber = Annotated[float, BeforeValidator(_plain_number)]
-_Count = Annotated[int, BeforeValidator(_whole_number)]
 _TeethCount = Annotated[_Count, _within(5, 150, low_inclusive=True, high_inclusive=True)]
 _GearNumber = Annotated[_Count, _one_of(1, 2)]
 _PortAngle = Annotated[
@@ -224,41 +110,6 @@ _Point = Annotated[tuple[_Length, _Length], BeforeValidator(_point_shape)]
 _Polygon = Annotated[
     tuple[_Point, ...], BeforeValidator(_polygon_shape), AfterValidator(_polygon_valid)
 ]
-
-
-# ----------------------------------------------------------------------------- base class
-
-
-class _Section(BaseModel):
-    """A pump-file section: frozen, no unknown keys (with a suggestion for typos)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid")
-
-    _internal_fields: ClassVar[frozenset[str]] = frozenset()
-    """Fields that are set by the loader, never written in a pump file."""
-
-    @model_validator(mode="before")
-    @classmethod
-    def _check_raw(cls, data: Any, info: ValidationInfo) -> Any:
-        if isinstance(data, dict):
-            allowed = set(cls.model_fields)
-            if _from_file(info):
-                allowed -= cls._internal_fields
-            for key in data:
-                if key not in allowed:
-                    close = difflib.get_close_matches(str(key), sorted(allowed), n=1, cutoff=0.6)
-                    if close:
-                        rule = f"unknown key; did you mean '{close[0]}'?"
-                    else:
-                        rule = "unknown key; valid keys here: " + ", ".join(sorted(allowed))
-                    raise RuleViolation(rule, str(key))
-            data = cls._prepare(data, info)
-        return data
-
-    @classmethod
-    def _prepare(cls, data: dict, info: ValidationInfo) -> dict:
-        """Hook for section-specific work on the raw table (after the unknown-key check)."""
-        return data
 
 
 # ----------------------------------------------------------------------------- sections
@@ -520,10 +371,6 @@ class PumpInfo(_Section):
         None, description="Displacement stated by the maker [m^3/rev]; > 0; for comparison.")
 
 
-from gearpump.config.dynamics_schema import DynamicsInput  # noqa: E402  (uses the helpers above)
-from gearpump.config.lp_schema import BearingsInput, LPInput  # noqa: E402
-
-
 class PumpInput(_Section):
     """A complete pump description: every section, plus where it came from."""
 
@@ -558,9 +405,21 @@ class PumpInput(_Section):
         InputError
             The same one-line refusal as ``--set`` (the dotted key, the value, the rule).
         """
-        from gearpump.config.loader import replace_si
-
-        return replace_si(self, updates)
+        data = self.model_dump(exclude_none=True)
+        for dotted, value in updates.items():
+            parts = str(dotted).split(".")
+            table = data
+            for part in parts[:-1]:
+                node = table.setdefault(part, {})
+                if not isinstance(node, dict):
+                    raise InputError(str(dotted), value, f"'{part}' is not a table, so "
+                                     f"'{dotted}' cannot be set")
+                table = node
+            table[parts[-1]] = value
+        try:
+            return PumpInput.model_validate(data)
+        except ValidationError as error:
+            raise first_input_error(error, data, PumpInput) from None
 
     @classmethod
     def _prepare(cls, data: dict, info: ValidationInfo) -> dict:
@@ -644,51 +503,7 @@ def _grooves_near_the_mesh(gears: GearsInput, grooves: ReliefGroovesInput) -> No
                 f"y {min(ys) * 1e3:.4g} .. {max(ys) * 1e3:.4g} mm", "casing", "relief_grooves", name)
 
 
-def _field_at(location: tuple[str | int, ...]) -> Any:
-    """The pydantic FieldInfo at a location below :class:`PumpInput`, or None."""
-    model: type[BaseModel] | None = PumpInput
-    field = None
-    for segment in location:
-        if isinstance(segment, int):
-            continue
-        if model is None or segment not in model.model_fields:
-            return None
-        field = model.model_fields[segment]
-        model = _model_in(field.annotation)
-    return field
-
-
-def _model_in(annotation: Any) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for argument in getattr(annotation, "__args__", ()):
-        found = _model_in(argument)
-        if found is not None:
-            return found
-    return None
-
-
-def _unit_in(metadata: Any) -> str | None:
-    """The unit of the first :func:`_quantity` validator in (nested) Annotated metadata."""
-    for item in metadata:
-        unit = getattr(getattr(item, "func", None), "unit", None)
-        if unit is not None:
-            return unit
-        for nested in (getattr(item, "__metadata__", ()), getattr(item, "__args__", ())):
-            unit = _unit_in(nested)
-            if unit is not None:
-                return unit
-    return None
-
-
 def field_hint(location: tuple[str | int, ...]) -> str:
-    """What the field at ``location`` holds, e.g. ``'Face width b [m]; > 0; write a length,
-    e.g. "40 mm"'``; empty when the location is not a field."""
-    field = _field_at(location)
-    if field is None:
-        return ""
-    hint = (field.description or "").rstrip(".")
-    unit = _unit_in([*field.metadata, field.annotation])
-    if unit is not None:
-        hint += f"; write {describe_unit(unit)}"
-    return hint
+    """What the field at ``location`` below :class:`PumpInput` holds, e.g. ``'Face width b
+    [m]; ...; write a length, e.g. "40 mm"'``; empty when the location is not a field."""
+    return _field_hint_in(location, PumpInput)
