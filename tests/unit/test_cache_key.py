@@ -47,7 +47,7 @@ def test_the_builder_modules_are_the_table_code_and_its_imports_only():
             "gearpump.geometry.gear_pair", "gearpump.geometry.involute"} <= modules
     assert "gearpump.parallel" in modules          # imported inside a function of lp.tables
     assert not any(m.startswith(("gearpump.cli", "gearpump.studies", "gearpump.plotting",
-                                 "gearpump.dynamics", "gearpump.config"))
+                                 "gearpump.results", "gearpump.dynamics", "gearpump.config"))
                    for m in modules)
 
 

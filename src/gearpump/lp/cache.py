@@ -104,13 +104,19 @@ def _imported_modules(name: str) -> set[str]:
     return found
 
 
+#: packages that cannot change a table's numbers (result containers and figures, reached
+#: only through the kinematics' result objects): not followed by :func:`builder_modules`
+NOT_BUILDERS = ("gearpump.results", "gearpump.plotting")
+
+
 @lru_cache(maxsize=1)
 def builder_modules() -> tuple[str, ...]:
-    """Every gearpump module that :data:`BUILDER_ROOT` imports, directly or not (sorted)."""
+    """Every gearpump module that :data:`BUILDER_ROOT` imports, directly or not (sorted),
+    except the result and plotting packages (:data:`NOT_BUILDERS`)."""
     seen, todo = set(), [BUILDER_ROOT]
     while todo:
         name = todo.pop()
-        if name in seen:
+        if name in seen or name.startswith(NOT_BUILDERS):
             continue
         seen.add(name)
         todo.extend(_imported_modules(name) - seen)
