@@ -1,0 +1,77 @@
+# Documentation site: .venv/bin/mkdocs build --strict (tests/integration/test_docs.py runs it).
+# The tutorials are jupytext percent scripts (docs/tutorials/*.py); the hook renders each into a
+# page, and the test executes them, so the build itself runs no analysis and stays fast.
+site_name: gearpump
+site_description: Open-source workbench for the performance of external gear pumps
+repo_url: https://github.com/gearpump/gearpump
+edit_uri: ""
+docs_dir: docs
+strict: true
+
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - content.code.copy
+
+hooks:
+  - docs/tutorials/_percent_pages.py
+
+exclude_docs: |
+  tutorials/_*.py
+
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.arithmatex:
+      generic: true
+  - pymdownx.superfences
+
+extra_javascript:
+  - https://unpkg.com/mathjax@3/es5/tex-mml-chtml.js
+
+plugins:
+  - search
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [src]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            show_signature_annotations: true
+            separate_signature: true
+            members_order: source
+            filters: ["!^_"]
+
+nav:
+  - Home: index.md
+  - Tutorials:
+      - Geometry of a new pump: tutorials/geometry_new_pump.md
+      - Chapter 2 sweep, modes and Campbell: tutorials/ch2_sweep_campbell.md
+      - LP point, loads and micromotion: tutorials/lp_loads_micromotion.md
+      - Clearance study with pump.replace: tutorials/clearance_study.md
+  - Theory:
+      - The pump file: pump-file.md
+      - Gear-pair geometry: geometry.md
+      - Kinematics: kinematics.md
+      - Dynamics: dynamics.md
+      - Oil properties and flow laws: fluid.md
+      - Lumped-parameter fluid model: lp-model.md
+      - Journal bearings: bearings.md
+      - Pressure loads: loads.md
+      - Micromotion and validation: micromotion.md
+      - Nomenclature: nomenclature.md
+  - Engineering:
+      - Robustness: robustness.md
+      - Architecture: architecture.md
+      - Fuzzing: fuzzing.md
+  - API reference:
+      - Functions (gearpump.api): api/functions.md
+      - Results: api/results.md
+      - Pump input: api/pump-input.md
+      - Errors: api/errors.md
