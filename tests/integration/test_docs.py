@@ -1,0 +1,163 @@
+"""The documentation site (issue 10, item 6): the four tutorials execute, their numbers obey the
+physics their text claims, and ``mkdocs build --strict`` passes.
+
+Each tutorial (``docs/tutorials/*.py``, a jupytext percent script) runs once, in this process,
+with :func:`runpy.run_path`; the tests then read the variables it leaves behind. The docs tools
+are in the ``test`` extra, so a missing ``mkdocs`` is a failure here, never a skip: CI must
+build the site.
+"""
+
+import math
+import os
+import runpy
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+TUTORIALS = ROOT / "docs" / "tutorials"
+TUTORIAL_NAMES = ("geometry_new_pump", "ch2_sweep_campbell", "lp_loads_micromotion",
+                  "clearance_study")
+
+
+def run_tutorial(name: str, tmp_path_factory) -> dict:
+    """Execute one tutorial like a notebook (top to bottom) and return its namespace."""
+    import matplotlib.pyplot as plt
+
+    mp = pytest.MonkeyPatch()
+    mp.setattr(tempfile, "tempdir", str(tmp_path_factory.mktemp(name)))  # its files land here
+    try:
+        return runpy.run_path(str(TUTORIALS / f"{name}.py"), run_name="__main__")
+    finally:
+        mp.undo()
+        plt.close("all")
+
+
+@pytest.fixture(scope="module")
+def tutorial(tmp_path_factory):
+    runs: dict[str, dict] = {}
+
+    def get(name: str) -> dict:
+        if name not in runs:
+            runs[name] = run_tutorial(name, tmp_path_factory)
+        return runs[name]
+    return get
+
+
+def test_every_tutorial_is_in_the_site_navigation():
+    scripts = {p.stem for p in TUTORIALS.glob("*.py") if not p.name.startswith("_")}
+    assert scripts == set(TUTORIAL_NAMES)
+    nav = (ROOT / "mkdocs.yml").read_text(encoding="utf-8")
+    for name in TUTORIAL_NAMES:
+        assert f"tutorials/{name}.md" in nav
+
+
+def test_percent_script_renders_markdown_and_code_cells():
+    sys.path.insert(0, str(TUTORIALS))
+    try:
+        from _percent_pages import percent_to_markdown
+    finally:
+        sys.path.remove(str(TUTORIALS))
+    page = percent_to_markdown("# %% [markdown]\n# # Title\n#\n# Text $x$.\n\n# %%\nx = 1\n",
+                               "t.py")
+    assert page.startswith("# Title\n\nText $x$.")
+    assert "```python\nx = 1\n```" in page
+    assert "[`t.py`](t.py)" in page
+
+
+def test_new_pump_displacement_equals_the_closed_form(tutorial):
+    """Tooth-space volumes against 2 pi b (r_a^2 - r_w^2 - p_bt^2/12), ideal relief grooves."""
+    ns = tutorial("geometry_new_pump")
+    s = ns["summary"]
+    b = ns["pump"].gears.facewidth
+    r_a, a, p_bt = s["tip_radius_m"][0], s["center_distance_m"], s["base_pitch_m"]
+    closed = 2 * math.pi * b * (r_a**2 - (a / 2) ** 2 - p_bt**2 / 12)
+    assert ns["displacement_volumes"] == pytest.approx(closed, rel=2e-3)
+    # the tutorial's own number is the same formula, and the page's claim holds
+    assert ns["displacement_closed_form"] == pytest.approx(closed, rel=1e-12)
+    m, z = ns["pump"].gears.normal_module, ns["pump"].gears.teeth[0]
+    assert a > m * z                         # positive profile shifts move the gears apart
+    assert s["undercut"] == [False, False]   # x = 0.3 is above 1 - z sin^2(alpha)/2 = 0.298
+    assert 1.0 < s["transverse_contact_ratio"] < 2.0
+    assert ns["fig_pair"].axes and ns["fig_kinematics"].axes
+
+
+def test_ch2_modes_campbell_and_sweep(tutorial):
+    ns = tutorial("ch2_sweep_campbell")
+    f = ns["natural_frequencies_hz"]
+    assert f.shape == (6,) and np.all(np.isfinite(f)) and np.all(f > 0)
+    assert np.all(np.diff(f) > 0)
+    share = np.array(ns["modes"]["mesh_participation"])
+    assert 0.0 <= share.min() and share.max() <= 1.0
+    assert int(np.argmax(share)) == 5        # the stiff mesh spring owns the highest mode
+    campbell = ns["campbell"].values
+    assert campbell.shape == (12, 6) and np.all(campbell > 0)
+    # 1 x mesh meets mode 1 inside the diagram's speed range: z1 n / 60 = f1
+    n = ns["first_mode_crossing_rpm"]
+    assert 500 < n < 6000 and ns["z1"] * n / 60 == pytest.approx(f[0])
+    # mean mesh force = (torque from dp + drag torque) / r_b: it rises with the outlet
+    # pressure, by less than the ratio of the pressure rises (20 bar over 10 bar)
+    mean = ns["mesh_force_mean_n"]
+    ratio = mean[1] / mean[0]
+    assert np.all(ratio > 1.0) and np.all(ratio <= 2.0)
+    assert np.all(ns["mesh_force_rms_n"] > 0)
+    assert ns["sweep"].summary()["converged_points"] == 6
+
+
+def test_lp_point_loads_and_micromotion(tutorial):
+    ns = tutorial("lp_loads_micromotion")
+    point = ns["point"]
+    assert point["converged"] and point["mass_balance_error"] < 1e-6
+    # theoretical flow = displacement x speed, and less is delivered at 28 bar
+    assert point["theoretical_flow_m3_s"] == pytest.approx(ns["theoretical_flow"], rel=1e-9)
+    assert 0.9 < ns["eta_v"] < 1.0
+    assert point["mean_outlet_flow_m3_s"] < ns["theoretical_flow"]
+    # mirror symmetry of the pair: the x forces (along the centre line) oppose each other, the
+    # y forces (towards the inlet) share their sign
+    fx, fy = ns["mean_force_n"][:, 0], ns["mean_force_n"][:, 1]
+    assert fx[0] * fx[1] < 0 and abs(fx[0] + fx[1]) < 0.05 * abs(fx[0])
+    assert fy[0] * fy[1] > 0
+    # the pressure acts over less than the projected width 2 r_a, over more than a third of it
+    assert np.all((ns["normalised_force"] > 0.3) & (ns["normalised_force"] < 1.0))
+    eps = ns["eccentricity"]
+    assert np.all((eps > 0) & (eps < 1))
+    c = ns["pump"].bearings.radial_clearance
+    assert ns["min_film_m"] == pytest.approx(c * (1 - eps), rel=1e-6)   # plain bearing h_min
+    coupled = ns["coupled"]
+    assert coupled["micromotion_converged"]
+    radial = ns["pump"].casing.radial_clearance
+    assert min(coupled["min_tip_clearance_m"]) < min(radial)   # the gears move towards the bore
+    assert 0.9 < coupled["volumetric_efficiency"] < 1.0
+
+
+def test_clearance_study_trends(tutorial):
+    ns = tutorial("clearance_study")
+    eta_v, leak = ns["eta_v"], ns["tip_leakage"]
+    assert np.all(np.diff(eta_v) < 0)          # eta_v falls as the clearance opens ...
+    assert np.all(np.diff(leak) > 0)           # ... because the tip leakage grows
+    assert np.all((eta_v > 0.8) & (eta_v < 1.0))
+    # Couette part ~ h, Poiseuille part ~ h^3: doubling 20 -> 40 um scales the leakage by 2..8
+    assert ns["clearances_um"][1] == 20 and ns["clearances_um"][3] == 40
+    assert 2.0 < leak[3] / leak[1] < 8.0
+    assert ns["refusal"].startswith("casing.radial_clearance") and "must be > 0" in ns["refusal"]
+
+
+def test_mkdocs_build_strict(tmp_path):
+    """The site builds with no warning. mkdocs is in the test extra: missing, this fails."""
+    import mkdocs  # noqa: F401  (an ImportError here means the test extra is not installed)
+
+    site = tmp_path / "site"
+    done = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--quiet",
+                           "--site-dir", str(site)], cwd=ROOT, capture_output=True, text=True,
+                          env={**os.environ, "NO_MKDOCS_2_WARNING": "1"},
+                          timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    for page in ("index.html", "api/functions/index.html", "api/results/index.html",
+                 *(f"tutorials/{name}/index.html" for name in TUTORIAL_NAMES)):
+        assert (site / page).is_file(), page
+    api = (site / "api" / "functions" / "index.html").read_text(encoding="utf-8")
+    assert "run_lp" in api and "volumetric efficiency" in api   # rendered from the docstrings
