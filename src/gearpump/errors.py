@@ -42,11 +42,11 @@ class InputError(ValueError):
         super().__init__(self.one_line())
 
     def __reduce__(self):
-        # rebuilt from its three parts, so that a refusal raised in a worker process reaches
-        # the parent intact (the default pickles only the message)
+        """Pickle the three parts: a refusal from a worker process reaches the parent intact."""
         return (type(self), (self.key, self.value, self.rule))
 
     def one_line(self) -> str:
+        """Return the refusal the CLI prints: ``key = value: rule`` (long values abbreviated)."""
         value = self.value
         if isinstance(value, str):
             shown = f'"{abbreviate(value)}"'
