@@ -1,6 +1,8 @@
 # Documentation site: .venv/bin/mkdocs build --strict (tests/integration/test_docs.py runs it).
 # The tutorials are jupytext percent scripts (docs/tutorials/*.py); the hook renders each into a
 # page, and the test executes them, so the build itself runs no analysis and stays fast.
+# GEARPUMP_DOCS_EXECUTE=1 .venv/bin/mkdocs build --strict also executes them and shows their
+# printed output and figures under each cell (about 11 s with warm caches): the site to publish.
 site_name: gearpump
 site_description: Open-source workbench for the performance of external gear pumps
 repo_url: https://github.com/gearpump/gearpump

@@ -24,7 +24,7 @@ pump = gp.load_pump(str(example), overrides=["kinematics.angular_step=1 deg"])
 # torsional mesh mode).
 
 # %%
-campbell_speeds_rpm = np.linspace(500, 6000, 12)
+campbell_speeds_rpm = np.linspace(500, 6000, 23)
 modal = gp.run_modal(pump, speeds_rpm=campbell_speeds_rpm)
 modes = modal.summary()
 natural_frequencies_hz = np.array(modes["natural_frequencies_hz"])

@@ -56,17 +56,34 @@ def test_every_tutorial_is_in_the_site_navigation():
         assert f"tutorials/{name}.md" in nav
 
 
-def test_percent_script_renders_markdown_and_code_cells():
+def percent_pages():
     sys.path.insert(0, str(TUTORIALS))
     try:
-        from _percent_pages import percent_to_markdown
+        import _percent_pages
     finally:
         sys.path.remove(str(TUTORIALS))
-    page = percent_to_markdown("# %% [markdown]\n# # Title\n#\n# Text $x$.\n\n# %%\nx = 1\n",
-                               "t.py")
+    return _percent_pages
+
+
+def test_percent_script_renders_markdown_and_code_cells():
+    pages = percent_pages()
+    script = "# %% [markdown]\n# # Title\n#\n# Text $x$.\n\n# %%\nx = 1\n"
+    page = pages.percent_to_markdown(script, "t.py")
     assert page.startswith("# Title\n\nText $x$.")
     assert "```python\nx = 1\n```" in page
-    assert "[`t.py`](t.py)" in page
+    assert "[`t.py`](t.py)" in page and "```text" not in page   # not executed by default
+
+
+def test_executed_page_shows_printed_text_and_figures():
+    """GEARPUMP_DOCS_EXECUTE=1: each cell runs in one namespace; its output follows it."""
+    pages = percent_pages()
+    script = ("# %% [markdown]\n# # T\n\n# %%\nfrom matplotlib.figure import Figure\n"
+              "x = 6 * 7\n\n# %%\nprint('x =', x)\nfig = Figure()\nfig.subplots().plot([0, 1])\n")
+    runner = pages.CellRunner("t.py")
+    page = pages.percent_to_markdown(script, "t.py", runner)
+    assert "```text\nx = 42\n```" in page
+    assert "![figure t_1.png](t_1.png)" in page
+    assert list(runner.images) == ["t_1.png"] and runner.images["t_1.png"][:4] == b"\x89PNG"
 
 
 def test_new_pump_displacement_equals_the_closed_form(tutorial):
@@ -95,7 +112,7 @@ def test_ch2_modes_campbell_and_sweep(tutorial):
     assert 0.0 <= share.min() and share.max() <= 1.0
     assert int(np.argmax(share)) == 5        # the stiff mesh spring owns the highest mode
     campbell = ns["campbell"].values
-    assert campbell.shape == (12, 6) and np.all(campbell > 0)
+    assert campbell.shape == (23, 6) and np.all(campbell > 0)
     # 1 x mesh meets mode 1 inside the diagram's speed range: z1 n / 60 = f1
     n = ns["first_mode_crossing_rpm"]
     assert 500 < n < 6000 and ns["z1"] * n / 60 == pytest.approx(f[0])
