@@ -18,9 +18,11 @@ theme:
 
 hooks:
   - docs/tutorials/_percent_pages.py
+  - docs/api/_sphinx_roles.py
 
 exclude_docs: |
   tutorials/_*.py
+  api/_*.py
 
 markdown_extensions:
   - admonition

@@ -178,3 +178,4 @@ def test_mkdocs_build_strict(tmp_path):
         assert (site / page).is_file(), page
     api = (site / "api" / "functions" / "index.html").read_text(encoding="utf-8")
     assert "run_lp" in api and "volumetric efficiency" in api   # rendered from the docstrings
+    assert ":func:" not in api and ":class:" not in api            # Sphinx roles dropped
