@@ -5,8 +5,6 @@
 # printed output and figures under each cell (about 11 s with warm caches): the site to publish.
 site_name: gearpump
 site_description: Open-source workbench for the performance of external gear pumps
-repo_url: https://github.com/gearpump/gearpump
-edit_uri: ""
 docs_dir: docs
 strict: true
 
