@@ -6,6 +6,10 @@ import numpy as np
 import pytest
 
 from gearpump.numerics.hydraulic_network import (
+    BlockLayout,
+    Branches,
+    Fluid,
+    StepControl,
     _clear_blocks,
     _lu_solve_inplace,
     _solve_block_arrow,
@@ -38,10 +42,12 @@ def _one_volume(n_steps, bulk=1.6e9, conductance=1e-13, volume=1e-6, omega=100.0
     flows = np.zeros((n_steps, 1))
     step = 1.0 / n_steps
     for c in range(cycles):
-        integrate_cycle(p, m1, m2, c > 0, vol, jump, law, 860.0, empty_i, empty_i, empty_f,
-                        empty_f, la, lb, lg, lq, 0.0, p0, np.array([p_b]),
-                        np.array([0]), np.array([0]), np.array([[0]]), np.array([1]),
-                        np.array([0]), np.zeros(0, dtype=np.int64), step, omega, 1e-5, 50, 1e5, rec, flows)
+        integrate_cycle(p, m1, m2, c > 0, np.array([p_b]),
+                        Branches(vol, jump, empty_i, empty_i, empty_f, empty_f, la, lb, lg, lq),
+                        BlockLayout(np.array([0]), np.array([0]), np.array([[0]]),
+                                    np.array([1]), np.array([0]), np.zeros(0, dtype=np.int64)),
+                        Fluid(law, 860.0, 0.0, p0), StepControl(step, omega, 1e-5, 50, 2, 1e5),
+                        rec, flows)
     rate = bulk * conductance / (volume * omega)     # d(p)/d(theta) = rate (p_b - p)
     return p[0], p_b - (p_b - p0) * math.exp(-rate * cycles), p_b - p0
 

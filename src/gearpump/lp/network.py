@@ -36,6 +36,7 @@ import numpy as np
 
 from gearpump.geometry.gear_pair import GearPair
 from gearpump.lp.tables import CycleTables
+from gearpump.numerics.hydraulic_network import BlockLayout, Branches
 
 #: a tip land shorter than this fraction of its length under the bore does not seal [-]
 MIN_SEALED_FRACTION = 0.02
@@ -76,6 +77,18 @@ class LPNetwork:
     node_block: np.ndarray
     node_local: np.ndarray
     slice_width: np.ndarray
+
+    def branches(self, orifice_k: np.ndarray | None = None) -> Branches:
+        """The volumes and branch tables packed for the integrator; ``orifice_k`` replaces
+        the orifice coefficients (a sized load orifice), default this network's."""
+        return Branches(self.volume, self.jump, self.orifice_a, self.orifice_b,
+                        self.orifice_k if orifice_k is None else orifice_k, self.orifice_dpt,
+                        self.linear_a, self.linear_b, self.linear_g, self.linear_q0)
+
+    def layout(self) -> BlockLayout:
+        """The block-arrow layout packed for the integrator."""
+        return BlockLayout(self.node_block, self.node_local, self.block_nodes,
+                           self.block_size, self.block_band, self.border_nodes)
 
 
 ORIFICE_KINDS = ("port_outlet", "port_inlet", "groove_outlet", "groove_inlet", "mesh", "line",

@@ -34,6 +34,7 @@ Knows nothing about pumps. SI units.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -262,26 +263,82 @@ def _residual_norm(inew, p, law, rho_ref, oa, ob, ok, odpt, la, lb, lg, lq, visc
     return math.sqrt(worst)
 
 
+class Branches(NamedTuple):
+    """The network over one cycle: node volumes and branch tables, frames 0..n (SI).
+
+    volume : (n + 1, N) node volumes [m^3]; frame n is the next cycle's frame 0 in this
+        cycle's numbering (the branch arrays likewise). jump : (n, N) hand-over volumes.
+    orifice_a, orifice_b, orifice_k, orifice_dpt : (n + 1, M) orifice ends (-1: none),
+        coefficients k and transition pressures [Pa]; linear_a, linear_b, linear_g,
+        linear_q0 : (n + 1, L) gap ends, conductances [m^3/(s Pa)] and shear flows [m^3/s].
+    """
+
+    volume: np.ndarray
+    jump: np.ndarray
+    orifice_a: np.ndarray
+    orifice_b: np.ndarray
+    orifice_k: np.ndarray
+    orifice_dpt: np.ndarray
+    linear_a: np.ndarray
+    linear_b: np.ndarray
+    linear_g: np.ndarray
+    linear_q0: np.ndarray
+
+
+class BlockLayout(NamedTuple):
+    """The block-arrow layout of the Jacobian: the block and local index of every node
+    (block -1: border), the nodes of each block in their local order, the block sizes, the
+    half-bandwidth of each block in that order (``size - 1``: dense), the border nodes."""
+
+    node_block: np.ndarray
+    node_local: np.ndarray
+    block_nodes: np.ndarray
+    block_size: np.ndarray
+    block_band: np.ndarray
+    border_nodes: np.ndarray
+
+
+class Fluid(NamedTuple):
+    """The density law array, the reference density [kg/m^3] of the orifice coefficients,
+    the Barus coefficient [1/Pa] and its reference pressure [Pa]."""
+
+    law: np.ndarray
+    rho_ref: float
+    visc_alpha: float
+    p_ref: float
+
+
+class StepControl(NamedTuple):
+    """Step [rad], speed omega [rad/s], Newton tolerance [Pa], Newton iterations per
+    attempt, attempts per step, and the damping: a Newton iteration changes no pressure by
+    more than ``max_change`` or by more than the pressure itself [Pa]."""
+
+    step: float
+    omega: float
+    newton_tol: float
+    max_newton: int
+    attempts: int
+    max_change: float
+
+
 @njit(cache=True)
-def integrate_cycle(p, m1, m2, started, volume, jump, law, rho_ref, oa, ob, ok, odpt, la, lb,
-                    lg, lq, visc_alpha, p_ref, p_boundary, node_block, node_local, block_nodes,
-                    block_size, block_band, border_nodes, step, omega, newton_tol, max_newton,
-                    max_change, p_record, flow_record):
-    """Integrate one cycle of ``n = volume.shape[0]`` steps in place.
+def integrate_cycle(p, m1, m2, started, p_boundary, branches, layout, fluid, control,
+                    p_record, flow_record):
+    """Integrate one cycle of ``n = branches.volume.shape[0] - 1`` steps in place.
 
     p : (N + Nb,) pressures (states, then boundaries, which are reset from ``p_boundary``).
     m1, m2 : (N,) masses at the last two steps (history); ``started`` False: first step BE.
-    volume : (n + 1, N) node volumes at frames 0..n; frame n is the next cycle's frame 0 in
-        this cycle's numbering (the branch arrays likewise). The step from frame i to i+1
-        uses row i+1 and the hand-over ``jump[i]``; the caller renumbers the nodes after.
-    block_nodes, block_size, block_band : nodes of each block in their local order, the
-        block sizes and the half-bandwidth of each block in that order (``size - 1``: dense).
-    max_change : a Newton iteration changes no pressure by more than this or by more than
-        the pressure itself [Pa] (damping).
+    branches : :class:`Branches`; the step from frame i to i+1 uses row i+1 and the
+        hand-over ``jump[i]``; the caller renumbers the nodes after.
+    layout : :class:`BlockLayout`; fluid : :class:`Fluid`; control : :class:`StepControl`.
     p_record : (n, N) pressures at each frame (output); flow_record : (n, Nb) net mass
         inflow of each boundary node at each frame (output, kg/s).
     Returns (most Newton iterations of a step, failed steps, total Newton iterations).
     """
+    volume, jump, oa, ob, ok, odpt, la, lb, lg, lq = branches
+    node_block, node_local, block_nodes, block_size, block_band, border_nodes = layout
+    law, rho_ref, visc_alpha, p_ref = fluid
+    step, omega, newton_tol, max_newton, attempts, max_change = control
     n = volume.shape[0] - 1
     n_states = volume.shape[1]
     n_total = p.shape[0]
@@ -338,7 +395,7 @@ def integrate_cycle(p, m1, m2, started, volume, jump, law, rho_ref, oa, ob, ok, 
                 p_last[q] = p[q]
         converged_step = False
         last_dx = 0.0
-        for _attempt in range(2):
+        for _attempt in range(attempts):
             for it in range(max_newton):
                 total_iterations += 1
                 for q in range(n_total):
@@ -431,4 +488,4 @@ def integrate_cycle(p, m1, m2, started, volume, jump, law, rho_ref, oa, ob, ok, 
     return worst, failures, total_iterations
 
 
-__all__ = ["density", "integrate_cycle"]
+__all__ = ["BlockLayout", "Branches", "Fluid", "StepControl", "density", "integrate_cycle"]

@@ -1,0 +1,361 @@
+"""The periodic LP driver: cycle loop, grid sequencing, load sizing, Newton limits, acceptance.
+
+The model side (:mod:`gearpump.lp.network`) assembles an :class:`LPProblem`; this module runs
+it to the periodic steady state with :func:`gearpump.numerics.hydraulic_network.integrate_cycle`
+and returns an :class:`LPSolution`. Every number it reads comes from one frozen
+:class:`LPSolverSettings` (built from a pump file by
+:func:`gearpump.studies.lp.solver_settings`); it imports no configuration object.
+
+The refusals still name the pump-file key of the setting to change (``lp.max_cycles``, ...):
+a documented debt (docs/architecture.md) until the core raises field errors.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from gearpump.budget import check_time
+from gearpump.errors import ConvergenceError, InputError
+from gearpump.fluid.density_kernel import density as rho_of
+from gearpump.fluid.properties import OilState
+from gearpump.lp.network import LPNetwork
+from gearpump.lp.tables import CycleTables, cycle_frames, relabel_next_cycle
+from gearpump.numerics.hydraulic_network import Fluid, StepControl, integrate_cycle
+
+#: the promise of an LP result: mass balance error over the last cycle at most this [-]
+MASS_BALANCE_PROMISE = 1e-6
+
+#: the mean delivery-line pressure must match the outlet pressure within this fraction of
+#: the outlet-inlet difference when the load orifice is sized for it [-]
+PRESSURE_MATCH = 0.01
+
+#: the same with the load orifice fixed by the caller (a coupled micromotion iteration) [-]
+PRESSURE_MATCH_GIVEN_LOAD = 0.1
+
+#: an eta_v above SUSPICIOUS_ETA with more than SUSPICIOUS_ETA_ABOVE [Pa] across the pump is
+#: not a result (REAL-PUMPS: drag flow adds a percent or two, at low pressure only)
+SUSPICIOUS_ETA, SUSPICIOUS_ETA_ABOVE = 1.05, 5e5
+
+#: below this eta_v a missed delivery pressure is the leakage taking the whole flow [-]
+NO_DELIVERY = 0.01
+
+#: Newton iterations per attempt on the first two cycles and later, and attempts per step
+NEWTON_START, NEWTON_LATER, NEWTON_ATTEMPTS = 200, 60, 2
+
+#: grid sequencing: a fine run starts from the periodic state on this coarser step [rad]
+COARSE_STEP = math.radians(1.0)
+
+
+@dataclass(frozen=True)
+class LPSolverSettings:
+    """Everything the periodic driver reads (SI; frozen)."""
+
+    angular_step: float                  # table step of the run [rad]
+    max_cycles: int                      # mesh cycles before the run is refused
+    periodic_tolerance: float            # cycle-to-cycle change, relative to the span [-]
+    newton_tolerance: float              # Newton correction that ends a step [Pa]
+    newton_start: int = NEWTON_START     # Newton iterations per attempt, cycles 1-2
+    newton_later: int = NEWTON_LATER     # the same from cycle 3 on
+    newton_attempts: int = NEWTON_ATTEMPTS  # attempts per step (predicted start, last state)
+    damping_fraction: float = 0.2        # largest Newton change, x max(dp, 1 bar) [-]
+    coarse_step: float = COARSE_STEP     # grid sequencing: step of the starting run [rad]
+    sequencing_ratio: float = 0.75       # sequence only below this x coarse_step [-]
+    load_relaxation: float = 0.5         # weight of the new load-orifice size per cycle [-]
+    mass_balance_promise: float = MASS_BALANCE_PROMISE
+    pressure_match: float = PRESSURE_MATCH
+    pressure_match_given_load: float = PRESSURE_MATCH_GIVEN_LOAD
+
+    def at_step(self, step: float) -> LPSolverSettings:
+        """The same settings on another angular step [rad]."""
+        from dataclasses import replace
+
+        return replace(self, angular_step=step)
+
+
+@dataclass(frozen=True)
+class LPProblem:
+    """One operating point, assembled: the network and what the driver needs besides (SI)."""
+
+    network: LPNetwork
+    tables: CycleTables
+    oil: OilState
+    initial_pressures: np.ndarray   # (N + Nb,) starting state and boundary pressures [Pa]
+    speed: float                    # omega_1 [rad/s]
+    displacement: float             # [m^3/rev]
+    inlet_pressure: float           # [Pa]
+    outlet_pressure: float          # asked delivery pressure [Pa]
+    orifice_mode: bool              # delivery line with a load orifice
+    size_load: bool                 # the load orifice is sized for the outlet pressure
+    slice_shifts: tuple
+    preprocessing_time: float       # [s]
+
+
+@dataclass(frozen=True)
+class LPSolution:
+    """Raw periodic solution over one mesh cycle, with what is needed to post-process it."""
+
+    network: LPNetwork
+    tables: CycleTables
+    oil: OilState
+    pressures: np.ndarray        # (n, N) at each frame of the cycle
+    boundary_flow: np.ndarray    # (n, 2) net mass inflow into inlet / delivery end [kg/s]
+    masses: tuple[np.ndarray, np.ndarray]
+    cycles: int
+    converged: bool
+    periodic_change: float       # last cycle-to-cycle change, relative to the pressure span
+    newton_failures: int
+    max_newton: int
+    newton_iterations: int
+    mass_balance_error: float
+    load_k: float
+    orifice_k: np.ndarray        # (n + 1, M) orifice coefficients used (load sized)
+    speed: float
+    displacement: float
+    inlet_pressure: float
+    outlet_pressure: float
+    wall_time: float
+    preprocessing_time: float
+    slice_shifts: tuple = (0,)
+
+
+def newton_budget(settings: LPSolverSettings, frames: int) -> int:
+    """The most Newton iterations a run may do over ``frames`` frames per cycle."""
+    s = settings
+    return s.newton_attempts * (2 * s.newton_start
+                                + (s.max_cycles - 2) * s.newton_later) * frames
+
+
+def _relabel_states(values: np.ndarray, net: LPNetwork) -> np.ndarray:
+    out = values.copy()
+    zc = net.cvs_per_slice
+    for sl in range(net.n_slices):
+        block = slice(sl * zc, (sl + 1) * zc)
+        out[block] = relabel_next_cycle(values[block], net.z1)
+    return out
+
+
+def _sequences(settings: LPSolverSettings, teeth: int) -> bool:
+    s = settings
+    return (s.angular_step < s.sequencing_ratio * s.coarse_step
+            and cycle_frames(teeth, s.coarse_step) < cycle_frames(teeth, s.angular_step))
+
+
+def solve_periodic(build: Callable[[float], LPProblem], settings: LPSolverSettings,
+                   teeth: int, initial: np.ndarray | None = None,
+                   initial_load: float | None = None, sequencing: bool = True,
+                   progress: bool = False) -> LPSolution:
+    """Run the problem ``build(step)`` to the periodic steady state, and accept it.
+
+    ``build(step)`` assembles the problem on the angular step ``step`` [rad]; ``teeth``: of
+    the driving gear (frames per cycle). With ``sequencing`` (and a step finer than
+    ``sequencing_ratio x coarse_step``) the periodic state is first found on the coarse step
+    and its frame-0 pressures and load orifice start the fine run: the slow transients
+    (chambers, load) then die out on cheap cycles. ``initial`` (N,) [Pa] and ``initial_load``
+    (load-orifice coefficient) start the run instead (a given load is kept unless sized).
+    """
+    t_start = time.perf_counter()
+    first = None
+    if sequencing and initial is None and _sequences(settings, teeth):
+        try:
+            first = solve_periodic(build, settings.at_step(settings.coarse_step), teeth,
+                                   sequencing=False, progress=progress)
+        except InputError as exc:  # the coarse step cannot resolve this mesh: start cold
+            if exc.key != "kinematics.angular_step":
+                raise
+    if first is not None:
+        initial = first.pressures[0].copy()
+        initial_load = first.load_k
+        lp_pre = first.preprocessing_time
+        keep_sizing = True      # the fine grid leaks differently: size on from the coarse load
+    else:
+        lp_pre = 0.0
+        keep_sizing = initial_load is None
+        initial_load = math.nan if initial_load is None else initial_load
+    problem = build(settings.angular_step)
+    sol = _run_cycles(problem, settings, initial, initial_load, keep_sizing, progress,
+                      t_start, problem.preprocessing_time + lp_pre)
+    match = None
+    if problem.size_load:
+        sized_here = keep_sizing
+        match = settings.pressure_match if sized_here else settings.pressure_match_given_load
+    accept_solution(sol, settings, pressure_match=match)
+    return sol
+
+
+def _run_cycles(problem: LPProblem, settings: LPSolverSettings, initial, initial_load: float,
+                keep_sizing: bool, progress: bool, t_start: float,
+                preprocessing: float) -> LPSolution:
+    """The cycle loop: integrate, size the load, test periodicity, relabel."""
+    net, tables, oil = problem.network, problem.tables, problem.oil
+    n = tables.n_steps
+    n_states = net.n_states
+    p = problem.initial_pressures.copy()
+    if initial is not None and initial.shape[0] == n_states:
+        p[:n_states] = initial
+    p_boundary = p[n_states:].copy()
+    law = oil.law
+    omega = problem.speed
+    dp_nominal = problem.outlet_pressure - problem.inlet_pressure
+    m1 = np.array([rho_of(p[q], law)[0] * net.volume[0, q] for q in range(n_states)])
+    m2 = m1.copy()
+    ok = net.orifice_k.copy()
+    adjust_load = problem.size_load
+    if adjust_load and math.isfinite(initial_load):
+        ok[:, net.load_column] = initial_load   # sized on the coarse grid or by the caller
+        adjust_load = keep_sizing
+    p_prev = None
+    p_record = np.zeros((n, n_states))
+    flow_record = np.zeros((n, 2))
+    change = math.inf
+    failures = worst = iterations = cycles = 0
+    converged = False
+    step = tables.step
+    mass_start = (0.0, 0.0)
+    bar = None
+    max_cycles = settings.max_cycles
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=max_cycles, desc="LP cycles", unit="cycle", leave=False)
+    scale = max(dp_nominal, 1e5)
+    fluid = Fluid(law, oil.density, oil.pressure_viscosity, oil.reference_pressure)
+    branches = net.branches(ok)
+    layout = net.layout()
+    for cycles in range(1, max_cycles + 1):
+        check_time(f"LP cycle {cycles} of at most {max_cycles}")
+        mass_start = (float(m1.sum()), float(m2.sum()))
+        control = StepControl(step, omega, settings.newton_tolerance,
+                              settings.newton_start if cycles <= 2 else settings.newton_later,
+                              settings.newton_attempts, settings.damping_fraction * scale)
+        w, f, its = integrate_cycle(p, m1, m2, cycles > 1, p_boundary, branches, layout, fluid,
+                                    control, p_record, flow_record)
+        worst = max(worst, int(w))
+        iterations += int(its)
+        failures = int(f)   # of this cycle: a later cycle may recover from the start-up
+        if not np.all(np.isfinite(p)):
+            break
+        if p_prev is not None:
+            change = float(np.max(np.abs(p_record - p_prev))) / scale
+        if adjust_load:
+            # size the load orifice for the delivered flow of this cycle at the nominal drop
+            mean_line = float(np.mean(p_record[:, net.line_node]))
+            mdot = float(np.mean(flow_record[:, 1]))
+            rho_line = rho_of(mean_line, law)[0]
+            dpt = net.orifice_dpt[0, net.load_column]
+            k_new = (mdot / rho_line) * (dp_nominal ** 2 + dpt ** 2) ** 0.25 / dp_nominal
+            if k_new > 0.0:   # under-relaxed: the load and the line volumes form a loop
+                a = settings.load_relaxation
+                ok[:, net.load_column] = (1.0 - a) * ok[0, net.load_column] + a * k_new
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix(change=f"{change:.1e}")
+        if change < settings.periodic_tolerance and not failures:
+            converged = True
+            break
+        p_prev = p_record.copy()
+        p[:n_states] = _relabel_states(p[:n_states], net)
+        m1 = _relabel_states(m1, net)
+        m2 = _relabel_states(m2, net)
+    if bar is not None:
+        bar.close()
+    if failures or not np.all(np.isfinite(p_record)):
+        raise ConvergenceError(
+            "kinematics.angular_step", f"{math.degrees(settings.angular_step):.6g} deg",
+            f"the LP Newton iterations failed at {failures} of the {n} steps of cycle {cycles}"
+            " (or gave non-finite pressures); use a finer angular step, or check the "
+            "clearances, the oil and the port angles")
+    # mass balance over the last cycle: boundary outflow + storage change = 0
+    # (BDF2-consistent storage change: 3/2 dM(last) - 1/2 dM(one step earlier))
+    storage = 1.5 * (float(m1.sum()) - mass_start[0]) - 0.5 * (float(m2.sum()) - mass_start[1])
+    out_mass = flow_record.sum(axis=0) * step / omega
+    throughput = float(out_mass[1])
+    balance = abs(float(out_mass.sum()) + storage) / max(abs(throughput), 1e-30)
+    return LPSolution(network=net, tables=tables, oil=oil, pressures=p_record.copy(),
+                      boundary_flow=flow_record.copy(), masses=(m1, m2), cycles=cycles,
+                      converged=converged, periodic_change=change, newton_failures=failures,
+                      max_newton=worst, newton_iterations=iterations, mass_balance_error=balance,
+                      load_k=float(ok[0, net.load_column]) if net.load_column >= 0 else math.nan,
+                      orifice_k=ok, slice_shifts=problem.slice_shifts,
+                      speed=omega, displacement=problem.displacement,
+                      inlet_pressure=problem.inlet_pressure,
+                      outlet_pressure=problem.outlet_pressure,
+                      wall_time=time.perf_counter() - t_start, preprocessing_time=preprocessing)
+
+
+def accept_solution(sol: LPSolution, settings: LPSolverSettings,
+                    pressure_match: float | None) -> None:
+    """The promise of an LP result, or a :class:`ConvergenceError` naming what to change.
+
+    A solution is accepted only if it reached the periodic state, its mass balance error
+    over the last cycle is at most ``settings.mass_balance_promise``, every number is finite,
+    every pressure is a positive absolute pressure, the pump delivers (0 < eta_v) and, with a
+    load orifice sized for the outlet pressure, the mean line pressure is that pressure
+    within ``pressure_match`` times the outlet-inlet difference (None: not checked). A pump
+    whose leakage at the asked pressure exceeds its displacement flow cannot reach it: the
+    sizing closes the load orifice, the delivery tends to zero and the relative mass balance
+    error grows without bound (the campaign's 'converged' results with
+    eta_v 1e-14 and 19 bar for 214 bar asked).
+    """
+    from gearpump.lp.postprocess import summarise
+
+    dp_nominal = sol.outlet_pressure - sol.inlet_pressure
+    step_deg = f"{math.degrees(settings.angular_step):.6g} deg"
+    bar = 1e-5
+    if not sol.converged:
+        raise ConvergenceError(
+            "lp.max_cycles", settings.max_cycles,
+            f"the periodic state was not reached: the last cycle changed the pressures by "
+            f"{sol.periodic_change:.3g} (relative) > lp.periodic_tolerance = "
+            f"{settings.periodic_tolerance:.3g}; raise lp.max_cycles or lp.periodic_tolerance")
+    s = summarise(sol)
+    eta = s["volumetric_efficiency"]
+    line = s["mean_outlet_pressure_pa"]
+    scalars = [eta, line, s["peak_pressure_pa"], s["min_pressure_pa"],
+               s["outlet_pressure_ripple_pa"], sol.mass_balance_error]
+    if not all(math.isfinite(v) for v in scalars):
+        raise ConvergenceError("kinematics.angular_step", step_deg,
+                               "the LP model gave non-finite numbers; use a finer angular step")
+    if pressure_match is not None and abs(line - sol.outlet_pressure) > pressure_match * dp_nominal:
+        if eta < NO_DELIVERY:
+            raise ConvergenceError(
+                "operating.outlet_pressure", f"{sol.outlet_pressure * bar:.6g} bar",
+                f"the pump cannot reach it: the delivery line settles at {line * bar:.4g} bar "
+                f"with eta_v = {eta:.3g}, the leakage taking the whole displacement flow; lower "
+                "the pressure or the clearances, or raise the speed")
+        raise ConvergenceError(
+            "lp.max_cycles", settings.max_cycles,
+            f"the load orifice sizing did not settle: the delivery line is at {line * bar:.4g}"
+            f" bar, not the asked {sol.outlet_pressure * bar:.6g} bar; raise lp.max_cycles or "
+            "give lp.load_orifice_area")
+    if not eta > 0.0:
+        raise ConvergenceError(
+            "operating.outlet_pressure", f"{sol.outlet_pressure * bar:.6g} bar",
+            f"the pump does not deliver (eta_v = {eta:.3g}): the leakage at this pressure "
+            "exceeds the displacement flow; lower the pressure or the clearances, or raise "
+            "the speed")
+    if dp_nominal > SUSPICIOUS_ETA_ABOVE and eta > SUSPICIOUS_ETA:
+        raise ConvergenceError(
+            "kinematics.angular_step", step_deg,
+            f"eta_v = {eta:.4g} at {dp_nominal * bar:.3g} bar above the inlet: the shear drag "
+            "of thin gaps adds a few percent at most; use a finer angular step")
+    if sol.mass_balance_error > settings.mass_balance_promise:
+        raise ConvergenceError(
+            "lp.newton_tolerance", f"{settings.newton_tolerance:.3g} Pa",
+            f"the mass balance error over the last cycle is {sol.mass_balance_error:.3g} > "
+            f"{settings.mass_balance_promise:g}; lower lp.newton_tolerance or use a finer "
+            "kinematics.angular_step")
+    if not s["min_pressure_pa"] > 0.0:
+        raise ConvergenceError(
+            "operating.speed", f"{sol.speed * 30 / math.pi:.6g} rpm",
+            f"a tooth space needs a negative absolute pressure ({s['min_pressure_pa'] * bar:.3g}"
+            " bar): the inlet cannot fill the spaces at this speed; lower the speed or raise "
+            "operating.inlet_pressure")
+
+
+__all__ = ["COARSE_STEP", "LPProblem", "LPSolution", "LPSolverSettings", "MASS_BALANCE_PROMISE",
+           "accept_solution", "newton_budget", "solve_periodic"]
