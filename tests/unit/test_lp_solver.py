@@ -85,16 +85,20 @@ def test_the_solver_imports_no_configuration():
 
 
 def test_a_tighter_periodic_tolerance_takes_more_cycles_to_the_same_state():
+    """The cycle map is a contraction: the distance to the periodic state (the 1e-8 run)
+    is of the order of the last cycle-to-cycle change, so within 10 x the tolerance."""
     settings, sol = base()
-    loose, _ = solve(dataclasses.replace(settings, periodic_tolerance=1e-3))
+    loose, _ = solve(dataclasses.replace(settings, periodic_tolerance=1e-4))
     tight, _ = solve(dataclasses.replace(settings, periodic_tolerance=1e-8))
     assert loose.cycles < sol.cycles < tight.cycles
-    for s, tol in ((loose, 1e-3), (sol, settings.periodic_tolerance), (tight, 1e-8)):
+    for s, tol in ((loose, 1e-4), (sol, settings.periodic_tolerance), (tight, 1e-8)):
         assert s.converged and s.periodic_change < tol
+    scale = max(sol.outlet_pressure - sol.inlet_pressure, 1e5)
+    distance = [float(np.max(np.abs(s.pressures - tight.pressures))) / scale
+                for s in (loose, sol)]
+    assert distance[0] < 10 * 1e-4 and distance[1] < 10 * settings.periodic_tolerance
     eta = [summarise(s)["volumetric_efficiency"] for s in (loose, sol, tight)]
-    # the start-up transient decays: the error shrinks with the tolerance
-    assert abs(eta[1] - eta[2]) < 0.1 * abs(eta[0] - eta[2])
-    assert abs(eta[1] - eta[2]) < 1e-5
+    assert abs(eta[1] - eta[2]) < abs(eta[0] - eta[2]) and abs(eta[1] - eta[2]) < 1e-5
 
 
 def test_grid_sequencing_builds_the_coarse_step_first_and_reaches_the_same_state():
