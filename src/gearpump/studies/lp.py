@@ -25,7 +25,7 @@ from gearpump.kinematics.sweep import slice_shifts
 from gearpump.lp import solver
 from gearpump.lp.cache import cached_cycle_tables
 from gearpump.lp.network import LPNetwork, NetworkInputs, build_network
-from gearpump.lp.solver import (  # noqa: F401  (re-exported: the names of this module before)
+from gearpump.lp.solver import (  # re-exported: the names this module had before
     COARSE_STEP,
     MASS_BALANCE_PROMISE,
     NEWTON_ATTEMPTS,
@@ -249,3 +249,10 @@ def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True, work
             "kinematics.angular_step", f"{math.degrees(pump.kinematics.angular_step):.6g} deg",
             "the LP model gave a non-finite result; use a finer angular step")
     return result
+
+
+__all__ = ["COARSE_STEP", "DEFAULT_VOLUME_RATIO", "MASS_BALANCE_PROMISE", "MAX_GAP_RATIO",
+           "NEWTON_ATTEMPTS", "NEWTON_LATER", "NEWTON_START", "NO_DELIVERY", "PRESSURE_MATCH",
+           "PRESSURE_MATCH_GIVEN_LOAD", "SUSPICIOUS_ETA", "SUSPICIOUS_ETA_ABOVE", "LPProblem",
+           "LPSolution", "LPSolverSettings", "accept_solution", "check_lp_inputs", "lp_budget",
+           "lp_problem", "relief_groove_polygons", "run_lp", "solve_lp", "solver_settings"]
