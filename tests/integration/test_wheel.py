@@ -159,6 +159,7 @@ def test_installed_wheel_runs_outside_the_source_tree(built, capsys):
     assert got["force"] == [float(f) for f in corrected_force(0.5, 1.0)]
 
     shipped = Path(got["example"]).parent
+    _the_facade_example_equals_the_cli(python, gearpump, shipped, outside, env)
     for argv in (["geometry", "{}/ch3_table6.toml", "--json"],
                  ["fit-drag", "{}/drag_tests_synthetic.csv", "--pump", "{}/ch2_table1.toml", "--json"]):
         installed = json.loads(_run([gearpump, *(a.format(shipped) for a in argv)], outside, env))
@@ -167,3 +168,56 @@ def test_installed_wheel_runs_outside_the_source_tree(built, capsys):
         for d in (installed, source):
             d.pop("source", None)                       # the pump file's path
         assert installed == source, argv[0]
+
+
+#: the issue-10 facade example on the shipped pump, at the coarsest LP step (CI time)
+FACADE = """
+import json, sys, time
+import gearpump as gp
+t0 = time.perf_counter()
+pump = gp.load_pump(sys.argv[1])
+pump2 = pump.replace({"operating.speed": "1500 rpm", "casing.radial_clearance": "30 um",
+                      "kinematics.angular_step": "2 deg"})
+geo = gp.run_geometry(pump)
+lp = gp.run_lp(pump2)
+loads = gp.run_loads(lp, method="CM")
+brg = gp.run_bearing(diameter=0.02, length=0.02, radial_clearance=20e-6, viscosity=0.018,
+                     speed_rpm=3020, load=2000.0)
+fig = lp.plot()
+print(json.dumps({"lp": lp.summary(), "loads": loads.summary(), "bearing": brg.summary(),
+                  "figure": type(fig).__name__, "seconds": time.perf_counter() - t0}))
+"""
+
+
+def _the_facade_example_equals_the_cli(python, gearpump, shipped, outside, env):
+    """The facade example runs from the installed wheel, and its summaries equal the
+    installed CLI's --json for the same inputs (wall times aside)."""
+    pump = str(shipped / "ch3_table6.toml")
+    got = json.loads(_run([python, "-c", FACADE, pump], outside, env))
+    assert got["figure"] == "Figure"
+    sets = ["--set", 'operating.speed="1500 rpm"', "--set", 'casing.radial_clearance="30 um"',
+            "--set", 'kinematics.angular_step="2 deg"']
+    cli = {"lp": json.loads(_run([gearpump, "lp", pump, *sets, "--json"], outside, env)),
+           "loads": json.loads(_run([gearpump, "loads", pump, *sets, "--json"], outside, env)),
+           "bearing": json.loads(_run([gearpump, "bearing", "--diameter", "20 mm", "--length",
+                                       "20 mm", "--radial-clearance", "20 um", "--viscosity",
+                                       "18 mPa*s", "--speed", "3020 rpm", "--load", "2 kN",
+                                       "--json"], outside, env))}
+    for name, summary in cli.items():
+        summary.pop("files", None)
+        for d in (summary, got[name]):
+            for key in [k for k in d if "time" in k]:
+                d.pop(key)
+        # the bearing's speed reaches SI by 3020 * 2 pi / 60 in the API and by pint in the
+        # CLI: the last bit of a float may differ
+        assert _close(got[name], summary), name
+
+
+def _close(a, b, rel=1e-12) -> bool:
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(_close(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(map(_close, a, b))
+    if isinstance(a, float) and isinstance(b, (int, float)):
+        return abs(a - b) <= rel * max(abs(a), abs(b), 1e-300)
+    return a == b
