@@ -23,10 +23,11 @@ import numba
 import numpy as np
 
 from gearpump.config import load_pump_file
-from gearpump.dynamics.model import postprocess, trapped_law
+from gearpump.dynamics.model import postprocess
 from gearpump.dynamics.reference import reference_response
 from gearpump.dynamics.response import simulate_setups
 from gearpump.studies.dynamics import build_model, run_sweep
+from gearpump.studies.inputs import trapped_law
 
 ROOT = Path(__file__).resolve().parents[1]
 RPM = 2 * math.pi / 60

@@ -39,6 +39,7 @@ from gearpump.lp.cache import cached_cycle_tables
 from gearpump.lp.network import to_current_inverse
 from gearpump.parallel import all_cores
 from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.inputs import table_inputs
 from gearpump.studies.lp import relief_groove_polygons, run_lp, solve_lp
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -180,7 +181,7 @@ def main():
     pump = load_pump_file(args.pump, [f'kinematics.angular_step="{args.step}"'])
     pair = gear_pair_from_input(pump.gears)
     t0 = time.perf_counter()
-    cached_cycle_tables(pair, pump, relief_groove_polygons(pump, pair), use_cache=False,
+    cached_cycle_tables(pair, table_inputs(pump), relief_groove_polygons(pump, pair), use_cache=False,
                         workers=all_cores())
     cold = time.perf_counter() - t0
     run_lp(pump, workers=all_cores())                            # compile, fill the cache

@@ -18,6 +18,7 @@ argument (or pump-file key), the value and the rule; the CLI prints the same lin
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterable, Sequence
 from pathlib import Path
@@ -56,6 +57,20 @@ BEARING_BOUNDS = {"diameter": (1e-3, 2.0, "[1 mm, 2 m]"),
 BEARING_INPUTS = ("diameter", "length", "radial_clearance", "viscosity", "speed", "load")
 
 
+def _pump_keys(func):
+    """Wrap ``func`` so that the core's refusals show under pump-file keys.
+
+    :func:`gearpump.studies.inputs.edge_keys`: ``gears.backlash = ...``, not ``backlash``.
+    """
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        from gearpump.studies.inputs import PUMP_KEYS, edge_keys
+
+        with edge_keys(PUMP_KEYS):
+            return func(*args, **kwargs)
+    return wrapper
+
+
 # ----------------------------------------------------------------------------- inputs
 
 def load_pump(path: str | Path, overrides: Iterable[str] = ()) -> PumpInput:
@@ -78,6 +93,7 @@ def load_pump(path: str | Path, overrides: Iterable[str] = ()) -> PumpInput:
     return load_pump_file(path, overrides=overrides)
 
 
+@_pump_keys
 def check_pump(pump: PumpInput):
     """Check a pump: derived quantities and warnings, no analysis (``gearpump check``).
 
@@ -98,6 +114,7 @@ def check_pump(pump: PumpInput):
 
 # ----------------------------------------------------------------------------- geometry, LP
 
+@_pump_keys
 def run_geometry(pump: PumpInput, progress: bool = False) -> GeometryResult:
     """Compute the gear-pair geometry and the kinematics over a revolution (thesis §3.2-3.3).
 
@@ -120,6 +137,7 @@ def run_geometry(pump: PumpInput, progress: bool = False) -> GeometryResult:
     return run(pump, progress=progress)
 
 
+@_pump_keys
 def run_lp(pump: PumpInput, use_cache: bool = True, progress: bool = False,
            workers: int = 1) -> LPResult:
     """Solve the lumped-parameter fluid model at the pump's operating point (thesis §3.5-3.7).
@@ -152,6 +170,7 @@ def run_lp(pump: PumpInput, use_cache: bool = True, progress: bool = False,
     return run(pump, progress=progress, use_cache=use_cache, workers=workers)
 
 
+@_pump_keys
 def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
     """Compute the pressure force and torque on both gears from an LP result (thesis §3.4.4).
 
@@ -174,7 +193,7 @@ def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
     """
     from gearpump.lp.loads import gear_loads
     from gearpump.results.loads import LoadsResult
-    from gearpump.studies.geometry import gear_pair_from_input
+    from gearpump.studies.inputs import gear_pair
 
     if method not in LOAD_METHODS:
         raise InputError("method", method, "must be one of " + ", ".join(LOAD_METHODS))
@@ -182,11 +201,12 @@ def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
     if sol is None or pump is None:
         raise InputError("lp", type(lp).__name__, "holds no LP solution (a loaded result?); "
                          "pass the result of gearpump.run_lp(pump)")
-    pair = gear_pair_from_input(pump.gears)
+    pair = gear_pair(pump.gears)
     eta = pump.lp.hydromechanical_efficiency
     return LoadsResult.from_loads(gear_loads(sol, pair, method, eta), sol, pair, pump)
 
 
+@_pump_keys
 def run_micromotion(pump: PumpInput, use_cache: bool = True,
                     progress: bool = False, workers: int = 1) -> MicromotionResult:
     """Solve the LP model coupled with the gear-centre motion on the journal bearings.
@@ -213,6 +233,7 @@ def run_micromotion(pump: PumpInput, use_cache: bool = True,
     return run(pump, progress=progress, use_cache=use_cache, workers=workers).result
 
 
+@_pump_keys
 def run_validation(pump: PumpInput, tests_path: str | Path, micromotion: bool = False,
                    workers: int = 1, progress: bool = False) -> ValidationResult:
     """Compare predicted and measured volumetric efficiency for each row of a test CSV.
@@ -242,6 +263,7 @@ def run_validation(pump: PumpInput, tests_path: str | Path, micromotion: bool = 
     return run(pump, tests_path, micromotion=micromotion, progress=progress, workers=workers)
 
 
+@_pump_keys
 def fit_drag(pump: PumpInput, tests_path: str | Path) -> DragFitResult:
     """Fit the drag law ``c = a1 w^-a2 + a3`` [N s/m] to performance tests (thesis Eqns 16-18).
 
@@ -264,6 +286,7 @@ def fit_drag(pump: PumpInput, tests_path: str | Path) -> DragFitResult:
 
 # ----------------------------------------------------------------------------- Chapter 2
 
+@_pump_keys
 def run_modal(pump: PumpInput, speeds_rpm: Sequence[float] | None = None) -> ModalResult:
     """Compute the modes of the linearised 6-DOF model at the operating point (thesis ch. 2).
 
@@ -286,6 +309,7 @@ def run_modal(pump: PumpInput, speeds_rpm: Sequence[float] | None = None) -> Mod
     return run(pump, speeds_rpm=speeds_rpm)
 
 
+@_pump_keys
 def run_dynamics(pump: PumpInput, speeds_rpm: Sequence[float] | None = None,
                  outlet_pressures_pa: Sequence[float] | None = None, trap: str | None = None,
                  progress: bool = False) -> SweepResult:

@@ -1,9 +1,10 @@
-"""Wall-time budget of a run (``--max-time``), visible to every layer without threading it
+"""Wall-time budget of a run (the CLI's ``--max-time``), visible to every layer without threading it
 through the call signatures.
 
 The edge opens a budget with :func:`time_budget`; long loops in the core call
 :func:`check_time` once per unit of work (a cycle, a table frame, an operating point) and
-get a :class:`~gearpump.errors.BudgetError` once the budget is spent. Without an open
+get a :class:`~gearpump.errors.BudgetError` (field ``max_time``; the CLI shows its flag)
+once the budget is spent. Without an open
 budget :func:`check_time` costs one context-variable read and never raises.
 """
 
@@ -44,6 +45,6 @@ def check_time(what: str) -> None:
     """Raise :class:`BudgetError` if the open budget is spent; ``what`` names the work."""
     state = _deadline.get()
     if state is not None and time.monotonic() > state[0]:
-        raise BudgetError("--max-time", f"{state[1]:g} s",
+        raise BudgetError("max_time", f"{state[1]:g} s",
                           f"the run was stopped during {what}; allow more time, or use a "
-                          "coarser kinematics.angular_step")
+                          "coarser {angular_step}")

@@ -129,11 +129,8 @@ class FakeBuild:
         return small_tables()
 
 
-class FakePump:
-    class kinematics:
-        angular_step, flank_points = 0.1, 10
-
-    casing = type("Casing", (), {"outlet_port_angle": 1.0, "inlet_port_angle": 1.0})
+FAKE_INPUTS = cache.TableInputs(outlet_port_angle=1.0, inlet_port_angle=1.0, angular_step=0.1,
+                               flank_points=10)
 
 
 @pytest.fixture
@@ -147,7 +144,7 @@ def fake_geometry(monkeypatch, tmp_path):
 
 
 def cached(use_cache=True):
-    return cache.cached_cycle_tables(None, FakePump, None, use_cache=use_cache)
+    return cache.cached_cycle_tables(None, FAKE_INPUTS, None, use_cache=use_cache)
 
 
 def test_the_cache_builds_once_then_reads(fake_geometry, capsys):

@@ -101,11 +101,8 @@ def small_tables():
     return CycleTables(**values)
 
 
-class FakePump:
-    class kinematics:
-        angular_step, flank_points = 0.1, 10
-
-    casing = type("Casing", (), {"outlet_port_angle": 1.0, "inlet_port_angle": 1.0})
+FAKE_INPUTS = cache.TableInputs(outlet_port_angle=1.0, inlet_port_angle=1.0, angular_step=0.1,
+                               flank_points=10)
 
 
 def test_an_entry_built_by_other_code_is_reported_rebuilt_and_replaced(monkeypatch, tmp_path,
@@ -119,10 +116,10 @@ def test_an_entry_built_by_other_code_is_reported_rebuilt_and_replaced(monkeypat
     path = cache.cache_dir() / f"{KEY}.npz"
     path.parent.mkdir(parents=True)
     path.write_bytes(cache._entry_bytes(small_tables(), KEY, builders="f" * 20))  # other code
-    cache.cached_cycle_tables(None, FakePump, None)
+    cache.cached_cycle_tables(None, FAKE_INPUTS, None)
     err = capsys.readouterr().err
     assert builds == [1] and "is stale" in err and "f" * 20 in err and err.count("\n") == 1
     with np.load(path) as data:                                 # replaced by this code's entry
         assert str(data["_builders"]) == cache.builders_hash()
-    cache.cached_cycle_tables(None, FakePump, None)             # now read, not rebuilt
+    cache.cached_cycle_tables(None, FAKE_INPUTS, None)             # now read, not rebuilt
     assert builds == [1] and capsys.readouterr().err == ""

@@ -11,12 +11,13 @@ import scipy.linalg
 
 from gearpump.config import load_pump_file
 from gearpump.dynamics.linear import evaluate_periodic, linear_periodic_response, modal_analysis
-from gearpump.dynamics.model import DynamicModel, harmonics, postprocess, trapped_law, true_rms
+from gearpump.dynamics.model import DynamicModel, harmonics, postprocess, true_rms
 from gearpump.dynamics.reference import reference_response
 from gearpump.dynamics.response import simulate_setups
 from gearpump.loads.analytical import PressureZones, pressure_loads
 from gearpump.numerics.clearance_rk4 import simulate_to_periodic
 from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.inputs import dynamics_inputs, trapped_law
 
 ROOT = Path(__file__).resolve().parents[2]
 CH2 = ROOT / "examples" / "ch2_table1.toml"
@@ -26,7 +27,7 @@ TABLE2 = np.array([357.0, 416.0, 1278.0, 1844.0, 2960.0, 13948.0])  # ascending
 
 def model_for(*overrides):
     pump = load_pump_file(CH2, list(overrides))
-    return pump, DynamicModel(pump, gear_pair_from_input(pump.gears))
+    return pump, DynamicModel(dynamics_inputs(pump), gear_pair_from_input(pump.gears))
 
 
 def test_table2_natural_frequencies_reproduced():
@@ -232,7 +233,7 @@ def test_unequal_teeth_power_balance(tmp_path):
     path = tmp_path / "tau.toml"
     path.write_text(text)
     pump = load_pump_file(path, ['dynamics.drag_a3="3e4 N*s/m"', "dynamics.mesh_damping_ratio=0.15"])
-    model = DynamicModel(pump, gear_pair_from_input(pump.gears))
+    model = DynamicModel(dynamics_inputs(pump), gear_pair_from_input(pump.gears))
     p = model.params
     assert p.masses[1] > p.masses[0]  # computed from the geometry: the 17-tooth gear is heavier
     s = model.setup(2500 * RPM, 21.01325e5, trapped_law(pump))

@@ -14,10 +14,11 @@ import shapely
 from scipy.optimize import brentq
 from shapely.geometry import LineString
 
-from gearpump.errors import InputError
+from gearpump.errors import GeometryError, InputError
 from gearpump.geometry import build_gear_pair
 from gearpump.geometry.generation import generate_from_rack, rack_half_outline
 from gearpump.geometry.outline import involute_flank, trochoid_fillet
+from gearpump.studies.inputs import PUMP_KEYS
 
 d2r = math.radians
 
@@ -202,8 +203,9 @@ def test_tight_mesh_is_default_and_smaller_distance_is_refused():
     assert g.center_distance == pytest.approx(g.tight_mesh_center_distance, rel=1e-15)
     with pytest.raises(InputError, match="tight-mesh"):
         build_gear_pair(center_distance=g.center_distance - 1e-6, **kw)
-    with pytest.raises(InputError, match="gears.backlash"):
+    with pytest.raises(GeometryError, match="^backlash = ") as err:
         build_gear_pair(center_distance=g.center_distance + 1e-4, backlash=1e-6, **kw)
+    assert err.value.field == "backlash"
     with pytest.raises(InputError, match="more than a module"):
         build_gear_pair(backlash=20e-3, **kw)
 
@@ -235,9 +237,11 @@ def test_each_geometry_rule(change, key, text):
     kw = {**BASE, **change}
     if "center_distance" in change:
         kw["backlash"] = None
-    with pytest.raises(InputError) as err:
+    with pytest.raises(GeometryError) as err:
         build_gear_pair(**kw)
-    assert err.value.key == key
+    # the core names its own argument; the adapter shows the pump-file key
+    assert err.value.key == err.value.field and "gears" not in err.value.field
+    assert err.value.named(PUMP_KEYS).key == key
     assert err.value.rule
     import re
     assert re.search(text, str(err.value))

@@ -1,5 +1,6 @@
 """The package's import structure: no import cycle among modules, no import from a lower layer
-into a higher one, numerics free of pump physics, no CLI flag in a core module's errors.
+into a higher one, numerics free of pump physics, no CLI flag in a core module's errors, and a
+core (numerics .. physics) that imports no config and names no pump-file key in its errors.
 
 Every module's syntax tree is read (no import is executed): module-level and function-level
 imports count alike, since a function-level import is still a dependency; only imports under
@@ -49,11 +50,10 @@ ALLOWED_UPWARD = {
 }
 
 #: core modules that raise with a CLI flag in the text: debts, with their reason
-ALLOWED_FLAGS = {
-    # the run budget *is* the CLI's --max-time; when the API opens budgets too, raise with a
-    # neutral key and let the CLI name its flag
-    ("gearpump.budget", "--max-time"),
-}
+ALLOWED_FLAGS: set[tuple[str, str]] = set()
+
+#: core modules that raise with a pump-file key in the text: debts, with their reason
+ALLOWED_KEYS: set[tuple[str, str]] = set()
 
 #: layers whose modules are the edge (they may name CLI flags)
 EDGE = ("config", "facade", "cli")
@@ -249,3 +249,66 @@ def test_the_readme_layout_lists_the_layers_in_the_code_order():
                 assert f"{package}/" in block or f"{package}.py" in block, package
     on_disk = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").exists()}
     assert on_disk == {p for _, ps in LAYERS for p in ps if p and (PACKAGE / p).is_dir()}
+
+
+# --- the core takes SI inputs and raises domain errors ---------------------------------------
+
+#: the core: foundation and numerics .. physics, less config (the edge)
+CORE = ("foundation", "numerics", "geometry", "kinematics", "physics")
+
+
+def _schema_keys() -> set[str]:
+    """Every dotted pump-file key of the pydantic schema (``gears.backlash``,
+    ``casing.relief_grooves.offset``), by walking the models' fields."""
+    import typing
+
+    from pydantic import BaseModel
+
+    from gearpump.config.schema import PumpInput
+
+    def models(annotation):
+        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+            yield annotation
+        for arg in typing.get_args(annotation):
+            yield from models(arg)
+
+    keys = set()
+
+    def walk(model, prefix):
+        for name, info in model.model_fields.items():
+            key = f"{prefix}.{name}" if prefix else name
+            if prefix:
+                keys.add(key)
+            for sub in models(info.annotation):
+                walk(sub, key)
+
+    walk(PumpInput, "")
+    return keys
+
+
+def test_no_core_module_imports_config():
+    bad = {(a, b) for a, deps in GRAPH.items() for b in deps
+           if LAYERS[layer_of(a)][0] in CORE and b.startswith("gearpump.config")}
+    assert bad == set(), "the core takes SI inputs: build them in gearpump.studies.inputs"
+
+
+def test_no_core_module_raises_with_a_pump_file_key():
+    keys = _schema_keys()
+    assert {"gears.backlash", "lp.max_cycles", "kinematics.angular_step",
+            "dynamics.mesh_stiffness", "casing.relief_grooves.offset"} <= keys  # the walk finds them
+    found = set()
+    for name, tree in TREES.items():
+        if LAYERS[layer_of(name)][0] not in CORE:
+            continue
+        for text in _raised_texts(tree):
+            for key in keys:
+                if re.search(rf"(?<![\w.]){re.escape(key)}(?![\w])", text):
+                    found.add((name, key))
+    assert found - ALLOWED_KEYS == set(), "raise a DomainError with a field; the edge names the key"
+    assert ALLOWED_KEYS - found == set(), "paid debts: remove them from ALLOWED_KEYS"
+
+
+def test_the_key_scan_sees_a_planted_key():
+    """The scan itself: a raise naming a key in an f-string part is found."""
+    tree = ast.parse('raise ValueError(f"x = {x}: raise lp.max_cycles")')
+    assert any("lp.max_cycles" in t for t in _raised_texts(tree))

@@ -15,7 +15,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from gearpump.errors import InputError
+from gearpump.errors import InputError, KinematicsError
 from gearpump.geometry import build_gear_pair
 from gearpump.geometry.outline import tooth_area_exact
 from gearpump.kinematics import analyse_kinematics
@@ -249,7 +249,7 @@ def test_random_valid_designs(dsg):
     try:
         res = analyse_kinematics(pair, speed=1.0, angular_step=d2r(1.0))
     except InputError as exc:  # contact ratio so near 1 that 1 deg misses the double contact
-        assert exc.key == "kinematics.angular_step"
+        assert exc.field == "angular_step"
         assert (pair.transverse_contact_ratio - 1) * 360 / pair.teeth[0] < 2.0 * 1.0001
         assume(False)
         return
@@ -275,7 +275,7 @@ def test_step_coarser_than_the_double_contact_is_refused():
     # undercut 13/13, contact ratio 1.038 (window 1.06 deg): 1 deg was 17 % off, 0.5 deg exact
     pair = build_gear_pair(teeth=(13, 13), normal_module=1e-3, normal_pressure_angle=d2r(20),
                            facewidth=0.01, profile_shift=(-0.1, -0.1), backlash=3e-5)
-    with pytest.raises(InputError, match="kinematics.angular_step"):
+    with pytest.raises(KinematicsError, match="^angular_step = "):
         analyse_kinematics(pair, 1.0, angular_step=d2r(1.0))
     a = analyse_kinematics(pair, 1.0, angular_step=d2r(0.5)).dataset.attrs
     assert a["displacement_m3_per_rev"] == pytest.approx(a["displacement_closed_form_m3_per_rev"],

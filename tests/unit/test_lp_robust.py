@@ -144,8 +144,10 @@ def test_a_spent_time_budget_stops_the_table_build_and_the_cycles():
     pump = pump_with()
     with time_budget(0.0), pytest.raises(BudgetError) as err:
         solve_lp(pump, use_cache=False)       # the table build checks it per frame
-    assert err.value.key == "--max-time"
+    # neutral field (the CLI shows --max-time); the study names the rule's angular step
+    assert err.value.field == "max_time" and err.value.key == "max_time"
     assert "LP table frame 1 of 21" in err.value.rule
+    assert err.value.rule.endswith("use a coarser kinematics.angular_step")
     tables = reference_solution().tables
     with time_budget(0.0), pytest.raises(BudgetError) as err:
         solve_lp(pump, tables=tables)         # tables given: the cycles check it

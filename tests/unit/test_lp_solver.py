@@ -28,6 +28,7 @@ from gearpump.numerics.hydraulic_network import (
     density,
     integrate_cycle,
 )
+from gearpump.studies.inputs import PUMP_KEYS
 from gearpump.studies.lp import lp_budget, lp_problem, solver_settings
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "ch3_table6.toml"
@@ -118,11 +119,14 @@ def test_the_cycle_limit_and_the_newton_limits_come_from_the_settings():
     settings, _ = base()
     with pytest.raises(ConvergenceError) as err:
         solve(dataclasses.replace(settings, max_cycles=5))
-    assert err.value.key == "lp.max_cycles" and "periodic state" in err.value.rule
+    # the core names its settings' fields; the edge's names make them pump-file keys
+    assert err.value.field == "max_cycles" and "periodic state" in err.value.rule
+    assert "raise max_cycles or periodic_tolerance" in err.value.rule
+    assert "raise lp.max_cycles or lp.periodic_tolerance" in err.value.named(PUMP_KEYS).rule
     # three Newton iterations per step cannot converge this pump: the steps fail
     with pytest.raises(ConvergenceError) as err:
         solve(dataclasses.replace(settings, max_cycles=5, newton_start=3, newton_later=3))
-    assert err.value.key == "kinematics.angular_step" and "Newton" in err.value.rule
+    assert err.value.field == "angular_step" and "Newton" in err.value.rule
 
 
 def test_the_newton_tolerance_controls_the_mass_balance():
@@ -160,11 +164,13 @@ def test_the_acceptance_bounds_come_from_the_settings():
     settings, sol = base()
     with pytest.raises(ConvergenceError) as err:
         solve(dataclasses.replace(settings, pressure_match=1e-9))
-    assert err.value.key == "lp.max_cycles" and "did not settle" in err.value.rule
+    assert err.value.field == "max_cycles" and "did not settle" in err.value.rule
     with pytest.raises(ConvergenceError) as err:
         solver.accept_solution(sol, dataclasses.replace(
             settings, mass_balance_promise=0.5 * sol.mass_balance_error), None)
-    assert err.value.key == "lp.newton_tolerance"
+    assert err.value.field == "newton_tolerance"
+    assert err.value.named(PUMP_KEYS).one_line().startswith("lp.newton_tolerance = ")
+    assert err.value.named(PUMP_KEYS).rule.endswith("use a finer kinematics.angular_step")
     solver.accept_solution(sol, settings, None)
 
 

@@ -11,8 +11,9 @@ import pytest
 
 from gearpump.bearings.journal import JournalBearing, solve_bearing
 from gearpump.config import load_pump_file
-from gearpump.dynamics.model import DynamicModel, postprocess, trapped_law
+from gearpump.dynamics.model import DynamicModel, postprocess
 from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.inputs import dynamics_inputs, trapped_law
 
 ROOT = Path(__file__).resolve().parents[2]
 RPM = 2 * math.pi / 60
@@ -82,7 +83,7 @@ THESIS_C = (np.array([[1.0, 0.2], [0.2, 0.08]]), np.array([[1.0, -0.2], [-0.2, 0
 @pytest.fixture(scope="module")
 def ch2():
     pump = load_pump_file(ROOT / "examples" / "ch2_table1.toml", [])
-    return pump, DynamicModel(pump, gear_pair_from_input(pump.gears), n_table=256)
+    return pump, DynamicModel(dynamics_inputs(pump), gear_pair_from_input(pump.gears), n_table=256)
 
 
 @pytest.mark.parametrize("angles", [(0.0, 0.0), (-math.pi / 2, math.pi / 2), (0.4, 2.3)])
@@ -115,8 +116,8 @@ def test_bearing_matrices_are_thesis_eqns_20_to_24_turned_to_the_load(ch2, angle
 def test_bearing_damping_force_and_power_in_the_response(ch2):
     # a pure journal velocity v along the load gives the bearing force C v = k_xx/omega v on
     # the load line (thesis Eqn 23), and the bearing dissipates v.C.v > 0
-    _, model = ch2
-    s = model.setup(2500 * RPM, 21.01325e5, trapped_law(model.pump))
+    pump, model = ch2
+    s = model.setup(2500 * RPM, 21.01325e5, trapped_law(pump))
     p = model.params
     omega = p.speeds(s.speed)
     v = np.zeros((1, 6))

@@ -13,12 +13,13 @@ from scipy.optimize import curve_fit
 
 from gearpump.config import load_pump_file
 from gearpump.dynamics.excitation import force_table
-from gearpump.dynamics.model import DynamicModel, postprocess, stable_steps, trapped_law
+from gearpump.dynamics.model import DynamicModel, postprocess, stable_steps
 from gearpump.dynamics.reference import reference_response
 from gearpump.dynamics.response import simulate_setups
 from gearpump.loads.drag import drag_coefficient_from_tests, drag_law
 from gearpump.numerics.clearance_rk4 import simulate_to_periodic
 from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.inputs import dynamics_inputs, trapped_law
 
 ROOT = Path(__file__).resolve().parents[2]
 CH2 = ROOT / "examples" / "ch2_table1.toml"
@@ -28,7 +29,12 @@ ZETA = 0.07
 
 def model_for(*overrides):
     pump = load_pump_file(CH2, list(overrides))
-    return pump, DynamicModel(pump, gear_pair_from_input(pump.gears), n_table=256)
+    return pump, DynamicModel(dynamics_inputs(pump), gear_pair_from_input(pump.gears), n_table=256)
+
+
+def ch2_law():
+    """The trapped-pressure law of the Table 1 pump file."""
+    return trapped_law(load_pump_file(CH2, []))
 
 
 @pytest.fixture(scope="module")
@@ -127,7 +133,7 @@ def _static_contact(model, torque2):
     """Relative displacement and mesh force [m, N] at rest under a constant torque on the
     driven gear in its own sense of rotation (positive: gear 2 drives gear 1 backwards,
     onto the back flanks), integrated by the compiled model until nothing moves."""
-    s = model.setup(2000 * RPM, 3.01325e5, trapped_law(model.pump))
+    s = model.setup(2000 * RPM, 3.01325e5, ch2_law())
     p = model.params
     table = np.zeros((8, 6))
     table[:, 5] = torque2
@@ -238,7 +244,7 @@ def test_back_side_force_pushes_the_flanks_apart(back_impact):
     np.testing.assert_allclose(fm[back], p.mesh_stiffness * (delta[back] + b)
                                + p.mesh_damping * rate[back], rtol=1e-9)
     # mean mesh force still carries the mean driven-gear torque (periodic: no net momentum)
-    f = model.setup(2000 * RPM, 3.01325e5, trapped_law(model.pump)).table
+    f = model.setup(2000 * RPM, 3.01325e5, ch2_law()).table
     assert fm.mean() == pytest.approx(-f[:, 5].mean() / model.params.base_radii[1], rel=0.02)
 
 

@@ -174,7 +174,7 @@ def test_too_negative_shift_sum_is_refused_not_a_crash():
     with pytest.raises(InputError) as err:
         build_gear_pair(teeth=(14, 14), normal_module=2.8e-3, normal_pressure_angle=d2r(15),
                         facewidth=0.04, profile_shift=(-0.26, -0.26), backlash=60e-6)
-    assert err.value.key == "gears.profile_shift"
+    assert err.value.field == "profile_shift"
     inv = math.tan(d2r(15)) - d2r(15)
     assert f"> {-inv * 28 / (2 * math.tan(d2r(15))):.4f}" in err.value.rule
 
@@ -236,7 +236,7 @@ def test_cutter_touches_every_fillet_point_and_never_covers_it(beta):
 def test_severe_undercut_is_refused_with_the_rule(design, text):
     with pytest.raises(InputError) as err:
         build_gear_pair(**{**dict(normal_module=1e-3, facewidth=0.01, backlash=3e-5), **design})
-    assert err.value.key == "gears.profile_shift[0]"
+    assert err.value.field == "profile_shift[0]"
     assert re.search(text, err.value.rule)
 
 

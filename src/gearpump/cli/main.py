@@ -109,9 +109,12 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     from gearpump.budget import time_budget
+    from gearpump.studies.inputs import CLI_FLAGS, PUMP_KEYS, edge_keys
 
     try:
-        with _terminate_as_exception(), time_budget(getattr(args, "max_time", None)):
+        # a refusal of the core names the pump-file key or the flag the user can change
+        with (_terminate_as_exception(), edge_keys({**PUMP_KEYS, **CLI_FLAGS}),
+              time_budget(getattr(args, "max_time", None))):
             return int(args.run(args) or 0)
     except InputError as exc:
         print(f"error: {exc.one_line()}", file=sys.stderr)

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gearpump.config.schema import PumpInput
 from gearpump.dynamics.excitation import (
     UnitLoadTables,
     force_table,
@@ -22,7 +21,7 @@ from gearpump.dynamics.excitation import (
 )
 from gearpump.dynamics.linear import evaluate_periodic, linear_periodic_response, modal_analysis
 from gearpump.dynamics.parameters import DynamicParameters, gear_mass_properties, shaft_stiffness
-from gearpump.errors import InputError
+from gearpump.errors import ModelError
 from gearpump.geometry.gear_pair import GearPair
 from gearpump.loads.analytical import TrappedPressureLaw, default_pressurizing_zone_angle
 
@@ -36,9 +35,37 @@ N_HARMONICS = 5
 MAX_STEPS_PER_PERIOD = 400_000  # equal to config.dynamics_schema.MAX_STEPS_PER_MESH_PERIOD
 
 
-def parameters_from_input(pump: PumpInput, pair: GearPair) -> DynamicParameters:
-    """SI parameters of the dynamic model from a validated pump file."""
-    d = pump.dynamics
+@dataclass(frozen=True)
+class DynamicsInputs:
+    """SI inputs of the dynamic model (built from a pump file by
+    :func:`gearpump.studies.inputs.dynamics_inputs`). None: derived (see the fields)."""
+
+    mesh_stiffness: float | None            # k_m [N/m]; None: ISO 6336 mean per facewidth
+    mesh_damping_ratio: float               # zeta_m [-]
+    bearing_stiffness_ratio: float          # k_xx / k_m [-]
+    bearing_stiffness_pattern: tuple        # per gear, 2x2 ratios to k_xx [-]
+    bearing_damping_pattern: tuple          # per gear, 2x2 ratios [-] (x k_xx / omega)
+    bearing_load_angle: object              # "auto" or (rad, rad)
+    shaft_torsional_stiffness: float | None  # [N m/rad]; None: from the shaft diameter
+    shaft_diameter: float | None            # [m]
+    shaft_length: float                     # [m]
+    shear_modulus: float                    # [Pa]
+    shaft_damping_ratio: float              # [-]
+    masses: tuple | None                    # [kg]; None: from the gear bodies
+    inertias: tuple | None                  # [kg m^2]; None: from the gear bodies
+    density: float                          # gear material [kg/m^3]
+    pressurizing_zone_angle: float | None   # [rad]; None: from the pair
+    steps_per_mesh_period: int | None       # fixed RK4 steps; None: from the eigenvalues
+    steady_state_tolerance: float           # [-]
+    max_mesh_periods: int                   # [-]
+    drag: tuple                             # (a1 [N s/m], a2 [-], a3 [N s/m])
+    outlet_port_angle: float                # [rad]
+    axial_slices: int                       # slices of a helical pair [-]
+    inlet_pressure: float                   # [Pa] absolute
+
+
+def model_parameters(d: DynamicsInputs, pair: GearPair) -> DynamicParameters:
+    """SI parameters of the dynamic model (thesis Eqns 1-8) from its inputs and the pair."""
     if d.masses is not None and d.inertias is not None:
         masses, inertias = d.masses, d.inertias
     else:
@@ -51,9 +78,9 @@ def parameters_from_input(pump: PumpInput, pair: GearPair) -> DynamicParameters:
     elif d.shaft_diameter is not None:
         ks = shaft_stiffness(d.shaft_diameter, d.shaft_length, d.shear_modulus)
     else:
-        raise InputError("dynamics.shaft_torsional_stiffness", "<missing>",
+        raise ModelError("shaft_torsional_stiffness", "<missing>",
                          "the dynamic model needs the input shaft: give "
-                         "dynamics.shaft_torsional_stiffness or dynamics.shaft_diameter")
+                         "{shaft_torsional_stiffness} or {shaft_diameter}")
     r1, r2 = pair.base_radius
     me = 1.0 / (r1 * r1 / inertias[0] + r2 * r2 / inertias[1])
     return DynamicParameters(
@@ -64,25 +91,7 @@ def parameters_from_input(pump: PumpInput, pair: GearPair) -> DynamicParameters:
         stiffness_pattern=d.bearing_stiffness_pattern, damping_pattern=d.bearing_damping_pattern,
         shaft_stiffness=ks, shaft_damping=2.0 * d.shaft_damping_ratio * math.sqrt(ks * inertias[0]),
         teeth=pair.teeth, operating_pressure_angle=pair.operating_pressure_angle,
-        drag=(d.drag_a1, d.drag_a2, d.drag_a3))
-
-
-def trapped_law(pump: PumpInput, case: str | None = None,
-                case_key: str = "trap") -> TrappedPressureLaw:
-    """The peak-overpressure law named by ``case`` (default: the pump file's choice);
-    ``case_key`` names where ``case`` came from (the edge passes its own name), for the
-    refusal of an unknown case."""
-    if case is None:
-        case, case_key = pump.dynamics.trapped_pressure, "dynamics.trapped_pressure"
-    name = case
-    if name == "none":
-        return TrappedPressureLaw()
-    if name not in pump.dynamics.trap_cases:
-        raise InputError(case_key, name, "must be none or one of "
-                         + ", ".join(sorted(pump.dynamics.trap_cases)))
-    c = pump.dynamics.trap_cases[name]
-    return TrappedPressureLaw(kind=c.kind, overpressure=c.overpressure, slope=c.slope,
-                              knee_speed=c.knee_speed)
+        drag=tuple(d.drag))
 
 
 @dataclass(frozen=True)
@@ -108,32 +117,32 @@ class OperatingSetup:
 class DynamicModel:
     """The 6-DOF model of one pump (thesis Eqns 1-8)."""
 
-    def __init__(self, pump: PumpInput, pair: GearPair, n_table: int = 1024):
-        self.pump = pump
+    def __init__(self, inputs: DynamicsInputs, pair: GearPair, n_table: int = 1024):
+        self.inputs = inputs
         self.pair = pair
-        self.params = parameters_from_input(pump, pair)
-        d = pump.dynamics
+        self.params = model_parameters(inputs, pair)
+        d = inputs
         self.pressurizing_zone_angle = ((d.pressurizing_zone_angle,) * 2
                                         if d.pressurizing_zone_angle is not None
                                         else default_pressurizing_zone_angle(pair))
-        self.outlet_zone_angle = pump.casing.outlet_port_angle
+        self.outlet_zone_angle = d.outlet_port_angle
         ra1, ra2 = pair.tip_radius
         a = pair.center_distance
         lens = math.acos(min(1.0, (a * a + ra1 * ra1 - ra2 * ra2) / (2 * a * ra1)))
         if self.outlet_zone_angle <= lens:
-            raise InputError("casing.outlet_port_angle", f"{math.degrees(self.outlet_zone_angle):.4g} deg",
+            raise ModelError("outlet_port_angle", f"{math.degrees(self.outlet_zone_angle):.4g} deg",
                              f"the outlet port edge must lie outside the mesh zone "
                              f"(> {math.degrees(lens):.3f} deg)")
         if self.outlet_zone_angle + max(self.pressurizing_zone_angle) >= math.pi:
-            raise InputError("dynamics.pressurizing_zone_angle",
+            raise ModelError("pressurizing_zone_angle",
                              f"{math.degrees(max(self.pressurizing_zone_angle)):.4g} deg",
                              "outlet zone plus pressurizing zone must be < 180 deg")
-        slices = pump.kinematics.axial_slices if pair.helix_angle > 0 else 1
+        slices = d.axial_slices if pair.helix_angle > 0 else 1
         self.tables: UnitLoadTables = unit_load_tables(
             pair, self.params, self.pressurizing_zone_angle, self.outlet_zone_angle, n_table,
             axial_slices=slices)
 
-    def _too_many_steps(self, speed, speed_key, steps, limiting) -> InputError:
+    def _too_many_steps(self, speed, steps, limiting) -> ModelError:
         """The refusal of a point that needs more than MAX_STEPS_PER_PERIOD RK4 steps, blamed
         on the input really at fault: a stiff oscillatory mode comes from the mesh stiffness
         and the masses; an over-damped (real) eigenvalue from the bearing damping
@@ -142,37 +151,37 @@ class DynamicModel:
         kind, rate = limiting
         need = f"needs {steps} RK4 steps per mesh period (limit {MAX_STEPS_PER_PERIOD})"
         if kind == "oscillatory":
-            return InputError(
-                "dynamics.mesh_stiffness", f"{self.params.mesh_stiffness:.6g} N/m",
+            return ModelError(
+                "mesh_stiffness", f"{self.params.mesh_stiffness:.6g} N/m",
                 f"the fastest mode ({rate / (2 * math.pi):.4g} Hz, from the mesh stiffness and "
-                f"the gear masses/inertias) {need} at {rpm:.6g} rpm; check dynamics.mesh_stiffness, "
-                "dynamics.masses, dynamics.inertias and dynamics.density")
+                f"the gear masses/inertias) {need} at {rpm:.6g} rpm; check {{mesh_stiffness}}, "
+                "{masses}, {inertias} and {density}")
         masses = ", ".join(f"{m:.4g}" for m in self.params.masses)
-        return InputError(
-            speed_key, f"{rpm:.6g} rpm",
+        return ModelError(
+            "speed", f"{rpm:.6g} rpm",
             f"too slow for the explicit integrator: the bearing damping (pattern x k_xx / omega) "
             f"on gear masses of {masses} kg makes an over-damped rate of {rate:.4g} 1/s that "
-            f"{need}; use higher speeds, or check dynamics.masses, "
-            "dynamics.bearing_stiffness_ratio and dynamics.bearing_damping_pattern")
+            f"{need}; use higher speeds, or check {{masses}}, "
+            "{bearing_stiffness_ratio} and {bearing_damping_pattern}")
 
     def mesh_frequency(self, speed: float) -> float:
         """[Hz] for a driving speed [rad/s]."""
         return self.pair.teeth[0] * speed / (2 * math.pi)
 
     def setup(self, speed: float, outlet_pressure: float, trap: TrappedPressureLaw,
-              steps_per_period: int | None = None, speed_key: str = "operating.speed",
+              steps_per_period: int | None = None,
               check_steps: bool = True) -> OperatingSetup:
         """Tables, matrices, linear periodic start and step count for one operating point.
 
-        ``speed_key`` names the input that set ``speed`` (a pump-file key or a CLI flag), for
-        the refusal of a point the explicit integrator cannot afford; ``check_steps=False``
-        skips that check (modal analyses integrate nothing).
+        A point the explicit integrator cannot afford is refused (:class:`ModelError` on
+        ``speed`` or ``mesh_stiffness``); ``check_steps=False`` skips that check (modal
+        analyses integrate nothing).
         """
         p = self.params
-        dp = outlet_pressure - self.pump.operating.inlet_pressure
+        dp = outlet_pressure - self.inputs.inlet_pressure
         over = trap.peak_overpressure(speed)
         table = force_table(self.tables, p, speed, dp, over)
-        angles = self.pump.dynamics.bearing_load_angle
+        angles = self.inputs.bearing_load_angle
         if angles == "auto":
             angles = static_load_angles(p, table.mean(axis=0))
         m, c, k = p.linear_matrices(speed, angles, in_contact=True)
@@ -180,11 +189,11 @@ class DynamicModel:
         freq, _, _ = modal_analysis(p, speed, angles)
         stable, limiting = stable_steps(m, c, k, period, return_limit=True)
         if steps_per_period is None:
-            steps_per_period = self.pump.dynamics.steps_per_mesh_period
+            steps_per_period = self.inputs.steps_per_mesh_period
         # a user count can refine the step, never go below RK4's stability limit
         steps_per_period = max(steps_per_period or 0, stable)
         if check_steps and steps_per_period > MAX_STEPS_PER_PERIOD:
-            raise self._too_many_steps(speed, speed_key, steps_per_period, limiting)
+            raise self._too_many_steps(speed, steps_per_period, limiting)
         per = SAMPLES_PER_PERIOD
         steps = int(math.ceil(max(steps_per_period, per) / per)) * per
         q_mean, coeff = linear_periodic_response(m, c, k, table, period, p.half_backlash,
@@ -214,7 +223,7 @@ def stable_steps(m, c, k, period, return_limit: bool = False):
                   [-np.linalg.solve(m, k), -np.linalg.solve(m, c)]])
     lam = np.linalg.eigvals(a)
     if not np.all(np.isfinite(lam)):
-        raise InputError("dynamics", "matrices", "the linearised model has non-finite "
+        raise ModelError("dynamic_model", "matrices", "the linearised model has non-finite "
                          "eigenvalues; check the masses, stiffnesses and damping patterns")
     real = np.abs(lam.imag) < 0.2 * np.abs(lam.real)
     real_rate = np.max(np.abs(lam[real]), initial=0.0)

@@ -19,8 +19,8 @@ def simulate_setups(model: DynamicModel, setups: list[OperatingSetup], progress:
     ``periods`` (simulated mesh periods) and ``converged`` added.
     """
     p = model.params
-    tol = model.pump.dynamics.steady_state_tolerance
-    max_periods = model.pump.dynamics.max_mesh_periods
+    tol = model.inputs.steady_state_tolerance
+    max_periods = model.inputs.max_mesh_periods
     w = p.mesh_vector
     out = []
     # points with similar step counts together keep both threads busy
@@ -42,7 +42,7 @@ def simulate_setups(model: DynamicModel, setups: list[OperatingSetup], progress:
             if not (np.all(np.isfinite(q[j])) and np.all(np.isfinite(fm[j]))):
                 s = setups[i]
                 raise ConvergenceError(
-                    "dynamics.steps_per_mesh_period", f"{s.steps} steps per mesh period",
+                    "steps_per_mesh_period", f"{s.steps} steps per mesh period",
                     f"the integration diverged (non-finite state) at "
                     f"{s.speed * 60 / (2 * np.pi):.6g} rpm, {s.outlet_pressure / 1e5:.6g} bar; "
                     "check the bearing and damping patterns, or refine the step")

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from gearpump.errors import InputError
+from gearpump.errors import GeometryError
 from gearpump.geometry.generation import rack_fillet_centre
 from gearpump.geometry.involute import half_thickness_angle, inverse_involute, involute
 from gearpump.geometry.undercut import flank_end_depth, involute_start, mesh_overlap_area
@@ -240,16 +240,18 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
 
     Raises
     ------
-    InputError
+    GeometryError
         When the pair cannot work: impossible centre distance or backlash, contact ratio < 1,
-        undercut, interference, pointed teeth, tip circle cutting the other root.
+        undercut, interference, pointed teeth, tip circle cutting the other root. Its field
+        is the argument at fault (``backlash``, ``profile_shift[0]``; ``pair``: the pair as
+        a whole); :func:`gearpump.studies.inputs.edge_keys` shows it as a pump-file key.
     """
     z1, z2 = int(teeth[0]), int(teeth[1])
     mn, an, beta = float(normal_module), float(normal_pressure_angle), float(helix_angle)
     if root_fillet_coefficient is None:
         root_fillet_coefficient = default_root_fillet_coefficient(an, dedendum_coefficient)
     if backlash is not None and backlash < 0:
-        raise InputError("gears.backlash", f"{float(backlash) * 1e6:.6g} um", "must be >= 0")
+        raise GeometryError("backlash", f"{float(backlash) * 1e6:.6g} um", "must be >= 0")
     x1, x2 = float(profile_shift[0]), float(profile_shift[1])
     ha, hf, rho = float(addendum_coefficient), float(dedendum_coefficient), float(root_fillet_coefficient)
 
@@ -269,7 +271,7 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     inv_aw0 = inv_at + 2.0 * math.tan(an) * (x1 + x2) / (z1 + z2)
     if inv_aw0 <= 0.0:
         x_sum_min = -inv_at * (z1 + z2) / (2.0 * math.tan(an))
-        raise InputError("gears.profile_shift", [x1, x2],
+        raise GeometryError("profile_shift", [x1, x2],
                          f"x1 + x2 = {x1 + x2:.4g} is too negative: the gears could only mesh "
                          f"tight at an operating pressure angle <= 0; x1 + x2 must be > "
                          f"{x_sum_min:.4f} for z = {z1} / {z2} at this pressure angle")
@@ -289,8 +291,8 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     elif center_distance is not None:
         a = float(center_distance)
         if a < a0 * (1 - _REL_TOL):
-            raise InputError(
-                "gears.center_distance", f"{a * 1e3:.6g} mm",
+            raise GeometryError(
+                "center_distance", f"{a * 1e3:.6g} mm",
                 f"smaller than the tight-mesh centre distance {a0 * 1e3:.6f} mm for these "
                 f"profile shifts: the teeth would interfere")
         aw = math.acos(min(1.0, (rb1 + rb2) / a))
@@ -298,8 +300,8 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
         if backlash is not None:
             target_bt = float(backlash) / math.cos(beta_b)
             if target_bt < j0_bt * (1 - 1e-7) - 1e-12:
-                raise InputError(
-                    "gears.backlash", f"{float(backlash) * 1e6:.6g} um",
+                raise GeometryError(
+                    "backlash", f"{float(backlash) * 1e6:.6g} um",
                     f"impossible at center_distance = {a * 1e3:.6g} mm: that distance alone "
                     f"gives {j0_bt * math.cos(beta_b) * 1e6:.4f} um with these profile shifts; "
                     f"give one of the two, or a larger backlash")
@@ -311,7 +313,7 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
         j_at_zero = backlash_along_loa(0.0, 0.0)
         inv_aw = (target_bt - j_at_zero) / (rb1 * 2.0 * (1.0 + z2 / z1))
         if inv_aw <= 0:
-            raise InputError("gears.backlash", f"{float(backlash) * 1e6:.6g} um",
+            raise GeometryError("backlash", f"{float(backlash) * 1e6:.6g} um",
                              "impossible: no centre distance gives this backlash")
         aw = inverse_involute(inv_aw)
         a = (rb1 + rb2) / math.cos(aw)
@@ -322,21 +324,21 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
 
     if tip_diameter is not None:
         ra1, ra2 = float(tip_diameter[0]) / 2.0, float(tip_diameter[1]) / 2.0
-        tip_key = "gears.tip_diameter"
+        tip_key = "tip_diameter"
     else:
         ra1, ra2 = r1 + mn * (ha + x1), r2 + mn * (ha + x2)
-        tip_key = "gears.addendum_coefficient"
+        tip_key = "addendum_coefficient"
     rf1, rf2 = r1 - mn * (hf - xg1), r2 - mn * (hf - xg2)
     if center_distance is None and backlash is not None and a - a0 > mn:
-        raise InputError("gears.backlash", f"{float(backlash) * 1e6:.6g} um",
+        raise GeometryError("backlash", f"{float(backlash) * 1e6:.6g} um",
                          f"too large: it would move the gears {(a - a0) * 1e3:.4g} mm apart "
                          f"(more than a module) from the tight mesh at {a0 * 1e3:.5g} mm")
     for i, (ra, rb, rf) in enumerate(((ra1, rb1, rf1), (ra2, rb2, rf2))):
         if ra <= rb:
-            raise InputError(tip_key, f"{2 * ra * 1e3:.6g} mm (gear {i + 1})",
+            raise GeometryError(tip_key, f"{2 * ra * 1e3:.6g} mm (gear {i + 1})",
                              f"tip circle must lie outside the base circle (d_b = {2 * rb * 1e3:.6g} mm)")
         if rf <= 0:
-            raise InputError("gears.dedendum_coefficient", hf,
+            raise GeometryError("dedendum_coefficient", hf,
                              f"root circle of gear {i + 1} has a non-positive radius")
 
     def _undercut_free_shift(i):  # x_min: the rack flank ends on the interference line
@@ -348,7 +350,7 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     xi_c, _ = rack_fillet_centre(mn, an, hf, rho)
     if xi_c < 0:
         from gearpump.geometry.generation import max_root_fillet_coefficient
-        raise InputError("gears.root_fillet_coefficient", rho,
+        raise GeometryError("root_fillet_coefficient", rho,
                          f"the cutter tip roundings overlap; must be <= "
                          f"{max_root_fillet_coefficient(an, hf):.4f}")
     starts = tuple(
@@ -360,12 +362,12 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     form = [st.radius for st in starts]
     for i, st in enumerate(starts):
         if st.fillet_thickness <= 0:
-            raise InputError(f"gears.profile_shift[{i}]", (x1, x2)[i],
+            raise GeometryError(f"profile_shift[{i}]", (x1, x2)[i],
                              f"undercut too deep: the root fillets of gear {i + 1} "
                              f"(z = {(z1, z2)[i]}) cut the tooth off; needs x >= "
                              f"{_undercut_free_shift(i):.4f} for no undercut")
         if st.radius >= (ra1, ra2)[i]:
-            raise InputError(f"gears.profile_shift[{i}]", (x1, x2)[i],
+            raise GeometryError(f"profile_shift[{i}]", (x1, x2)[i],
                              f"undercut too deep: no involute is left on gear {i + 1} "
                              f"(z = {(z1, z2)[i]}); needs x >= {_undercut_free_shift(i):.4f} "
                              f"for no undercut")
@@ -377,7 +379,7 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     s_tip = (2 * ra1 * psi(0, ra1), 2 * ra2 * psi(1, ra2))
     for i in range(2):
         if s_tip[i] <= 0:
-            raise InputError(tip_key, f"{2 * (ra1, ra2)[i] * 1e3:.6g} mm (gear {i + 1})",
+            raise GeometryError(tip_key, f"{2 * (ra1, ra2)[i] * 1e3:.6g} mm (gear {i + 1})",
                              f"pointed teeth: the tooth thickness at the tip would be "
                              f"{s_tip[i] * 1e3:.4f} mm; lower the tip circle or the profile shift")
     s_w = (2 * rw1 * psi(0, rw1), 2 * rw2 * psi(1, rw2))
@@ -385,7 +387,7 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     # --- backlash --------------------------------------------------------------------------
     j_bt = backlash_along_loa(involute(aw), delta)
     if j_bt < -1e-9 * mn:
-        raise InputError("gears.center_distance", f"{a * 1e3:.6g} mm",
+        raise GeometryError("center_distance", f"{a * 1e3:.6g} mm",
                          "the teeth overlap at this centre distance (negative backlash)")
     j_bt = max(j_bt, 0.0)
     j_bn = j_bt * math.cos(beta_b)
@@ -395,7 +397,7 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     c1, c2 = a - ra1 - rf2, a - ra2 - rf1
     for i, c in enumerate((c1, c2)):
         if c <= 0:
-            raise InputError(
+            raise GeometryError(
                 tip_key, f"{2 * (ra1, ra2)[i] * 1e3:.6g} mm (gear {i + 1})",
                 f"the tip circle of gear {i + 1} cuts the root circle of gear {2 - i}: "
                 f"tip-to-root clearance = {c * 1e6:.2f} um must be > 0")
@@ -410,7 +412,7 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     tip_in_recess = []
     for i, beyond in enumerate((s_a < 0, s_d > g_total)):
         if beyond and not starts[i].undercut:
-            raise InputError(tip_key, f"{2 * (ra2, ra1)[i] * 1e3:.6g} mm (gear {2 - i})",
+            raise GeometryError(tip_key, f"{2 * (ra2, ra1)[i] * 1e3:.6g} mm (gear {2 - i})",
                              f"interference: the tip of gear {2 - i} reaches below the base "
                              f"circle of gear {i + 1}")
         if beyond:
@@ -422,7 +424,7 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     eps_nominal = (s_d - s_a) / pbt
     for i, sap in enumerate((_contact_radius(rb1, s_a), _contact_radius(rb2, g_total - s_d))):
         if not starts[i].undercut and sap < form[i] * (1 - 1e-9):
-            raise InputError(
+            raise GeometryError(
                 tip_key, f"{2 * (ra2, ra1)[i] * 1e3:.6g} mm (gear {2 - i})",
                 f"interference: contact on gear {i + 1} would start at d = {2 * sap * 1e3:.5f} mm, "
                 f"below its involute form diameter {2 * form[i] * 1e3:.5f} mm (root fillet)")
@@ -436,12 +438,12 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
     eps_a = length / pbt
     if eps_a < 1.0 and eps_nominal >= 1.0:
         i = 0 if s_a == s_form1 and starts[0].undercut else 1
-        raise InputError(f"gears.profile_shift[{i}]", (x1, x2)[i],
+        raise GeometryError(f"profile_shift[{i}]", (x1, x2)[i],
                          f"undercut: gear {i + 1} (z = {(z1, z2)[i]}) loses so much involute "
                          f"that the contact ratio drops from {eps_nominal:.4f} to {eps_a:.4f} "
                          f"< 1; needs x >= {_undercut_free_shift(i):.4f} for no undercut")
     if eps_a < 1.0:
-        raise InputError("gears.center_distance" if center_distance is not None else "gears",
+        raise GeometryError("center_distance" if center_distance is not None else "pair",
                          f"{a * 1e3:.6g} mm (transverse contact ratio {eps_a:.4f})"
                          if center_distance is not None else f"transverse contact ratio {eps_a:.4f}",
                          "must be >= 1, otherwise the mesh cannot seal the outlet from the inlet")
@@ -477,8 +479,8 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
         overlap = mesh_overlap_area(pair)
         if overlap > _OVERLAP_TOL * mn * mn:
             i = tip_in_recess[0]
-            raise InputError(
-                f"gears.profile_shift[{i}]", (x1, x2)[i],
+            raise GeometryError(
+                f"profile_shift[{i}]", (x1, x2)[i],
                 f"interference: the tip of gear {2 - i} cuts into the undercut root of gear "
                 f"{i + 1} (z = {(z1, z2)[i]}; overlap {overlap / (mn * mn):.3g} m_n^2); needs "
                 f"x >= {_undercut_free_shift(i):.4f} for no undercut, or a smaller tip on "

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gearpump.errors import InputError
+from gearpump.errors import GeometryError
 
 
 def rack_fillet_centre(normal_module, normal_pressure_angle, dedendum_coefficient,
@@ -119,8 +119,8 @@ def rack_half_outline(normal_module, normal_pressure_angle, helix_angle, dedendu
     rho = root_fillet_coefficient * m
     xi_c, eta_c = rack_fillet_centre(m, alpha, dedendum_coefficient, root_fillet_coefficient)
     if xi_c < -1e-12 * m:
-        raise InputError(
-            "gears.root_fillet_coefficient", root_fillet_coefficient,
+        raise GeometryError(
+            "root_fillet_coefficient", root_fillet_coefficient,
             f"the cutter tip roundings overlap; must be <= "
             f"{max_root_fillet_coefficient(alpha, dedendum_coefficient):.4f} for this "
             f"pressure angle and dedendum")

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm import tqdm
 
-from gearpump.errors import InputError
+from gearpump.errors import KinematicsError
 from gearpump.geometry.gear_pair import GearPair
 from gearpump.kinematics.mesh_frame import (
     build_templates,
@@ -70,8 +70,8 @@ def check_double_contact_resolved(pair: GearPair, step: float, requested_step: f
     """
     window = (pair.transverse_contact_ratio - 1.0) * 2.0 * math.pi / pair.teeth[0]
     if step > 0.5 * window:
-        raise InputError(
-            "kinematics.angular_step", f"{math.degrees(requested_step):.4g} deg",
+        raise KinematicsError(
+            "angular_step", f"{math.degrees(requested_step):.4g} deg",
             f"too coarse for this pair: two teeth share the load for only "
             f"{math.degrees(window):.3g} deg per mesh cycle (contact ratio "
             f"{pair.transverse_contact_ratio:.4f}); use a step of at most half of that, "

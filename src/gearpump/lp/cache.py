@@ -45,6 +45,7 @@ import tempfile
 from dataclasses import fields
 from functools import lru_cache
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -292,23 +293,29 @@ def _save(path: Path, tables: CycleTables, key: str) -> None:
     replace_file_bytes(path, _entry_bytes(tables, key))
 
 
-def cached_cycle_tables(pair, pump, grooves, use_cache: bool = True,
+class TableInputs(NamedTuple):
+    """SI inputs of the table builder besides the pair and the grooves (built from a pump
+    file by :func:`gearpump.studies.inputs.table_inputs`)."""
+
+    outlet_port_angle: float     # [rad]
+    inlet_port_angle: float      # [rad]
+    angular_step: float          # [rad]
+    flank_points: int            # points per involute flank [-]
+
+
+def cached_cycle_tables(pair, inputs: TableInputs, grooves, use_cache: bool = True,
                         progress: bool = False, workers: int = 1) -> CycleTables:
-    """The tables of ``pump``'s geometry, from the cache when a valid entry is there; a build
-    runs on ``workers`` processes (1: no pool)."""
-    step = pump.kinematics.angular_step
-    points = pump.kinematics.flank_points
-    casing = pump.casing
+    """The tables of ``pair`` at ``inputs``, from the cache when a valid entry is there; a
+    build runs on ``workers`` processes (1: no pool)."""
+    outlet, inlet, step, points = inputs
 
     def build():
-        return build_cycle_tables(pair, casing.outlet_port_angle, casing.inlet_port_angle,
-                                  grooves, step, flank_points=points, progress=progress,
-                                  workers=workers)
+        return build_cycle_tables(pair, outlet, inlet, grooves, step, flank_points=points,
+                                  progress=progress, workers=workers)
 
     if not use_cache or not check_cache_usable():
         return build()
-    key = tables_key(pair, casing.outlet_port_angle, casing.inlet_port_angle, grooves, step,
-                     points)
+    key = tables_key(pair, outlet, inlet, grooves, step, points)
     path = cache_dir() / f"{key}.npz"
     if os.path.lexists(path):
         try:

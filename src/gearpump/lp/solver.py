@@ -6,8 +6,9 @@ and returns an :class:`LPSolution`. Every number it reads comes from one frozen
 :class:`LPSolverSettings` (built from a pump file by
 :func:`gearpump.studies.lp.solver_settings`); it imports no configuration object.
 
-The refusals still name the pump-file key of the setting to change (``lp.max_cycles``, ...):
-a documented debt (docs/architecture.md) until the core raises field errors.
+The refusals are :class:`~gearpump.errors.ConvergenceError` naming the field of the
+setting to change (``max_cycles``, ``angular_step``, ...); the edge
+(:func:`gearpump.studies.inputs.edge_keys`) shows them as pump-file keys.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gearpump.budget import check_time
-from gearpump.errors import ConvergenceError, InputError
+from gearpump.errors import ConvergenceError, DomainError
 from gearpump.fluid.density_kernel import density as rho_of
 from gearpump.fluid.properties import OilState
 from gearpump.lp.network import LPNetwork
@@ -164,8 +165,8 @@ def solve_periodic(build: Callable[[float], LPProblem], settings: LPSolverSettin
         try:
             first = solve_periodic(build, settings.at_step(settings.coarse_step), teeth,
                                    sequencing=False, progress=progress)
-        except InputError as exc:  # the coarse step cannot resolve this mesh: start cold
-            if exc.key != "kinematics.angular_step":
+        except DomainError as exc:  # the coarse step cannot resolve this mesh: start cold
+            if exc.field != "angular_step":
                 raise
     if first is not None:
         initial = first.pressures[0].copy()
@@ -265,7 +266,7 @@ def _run_cycles(problem: LPProblem, settings: LPSolverSettings, initial, initial
         bar.close()
     if failures or not np.all(np.isfinite(p_record)):
         raise ConvergenceError(
-            "kinematics.angular_step", f"{math.degrees(settings.angular_step):.6g} deg",
+            "angular_step", f"{math.degrees(settings.angular_step):.6g} deg",
             f"the LP Newton iterations failed at {failures} of the {n} steps of cycle {cycles}"
             " (or gave non-finite pressures); use a finer angular step, or check the "
             "clearances, the oil and the port angles")
@@ -308,53 +309,53 @@ def accept_solution(sol: LPSolution, settings: LPSolverSettings,
     bar = 1e-5
     if not sol.converged:
         raise ConvergenceError(
-            "lp.max_cycles", settings.max_cycles,
+            "max_cycles", settings.max_cycles,
             f"the periodic state was not reached: the last cycle changed the pressures by "
-            f"{sol.periodic_change:.3g} (relative) > lp.periodic_tolerance = "
-            f"{settings.periodic_tolerance:.3g}; raise lp.max_cycles or lp.periodic_tolerance")
+            f"{sol.periodic_change:.3g} (relative) > {{periodic_tolerance}} = "
+            f"{settings.periodic_tolerance:.3g}; raise {{max_cycles}} or {{periodic_tolerance}}")
     s = summarise(sol)
     eta = s["volumetric_efficiency"]
     line = s["mean_outlet_pressure_pa"]
     scalars = [eta, line, s["peak_pressure_pa"], s["min_pressure_pa"],
                s["outlet_pressure_ripple_pa"], sol.mass_balance_error]
     if not all(math.isfinite(v) for v in scalars):
-        raise ConvergenceError("kinematics.angular_step", step_deg,
+        raise ConvergenceError("angular_step", step_deg,
                                "the LP model gave non-finite numbers; use a finer angular step")
     if pressure_match is not None and abs(line - sol.outlet_pressure) > pressure_match * dp_nominal:
         if eta < NO_DELIVERY:
             raise ConvergenceError(
-                "operating.outlet_pressure", f"{sol.outlet_pressure * bar:.6g} bar",
+                "outlet_pressure", f"{sol.outlet_pressure * bar:.6g} bar",
                 f"the pump cannot reach it: the delivery line settles at {line * bar:.4g} bar "
                 f"with eta_v = {eta:.3g}, the leakage taking the whole displacement flow; lower "
                 "the pressure or the clearances, or raise the speed")
         raise ConvergenceError(
-            "lp.max_cycles", settings.max_cycles,
+            "max_cycles", settings.max_cycles,
             f"the load orifice sizing did not settle: the delivery line is at {line * bar:.4g}"
-            f" bar, not the asked {sol.outlet_pressure * bar:.6g} bar; raise lp.max_cycles or "
-            "give lp.load_orifice_area")
+            f" bar, not the asked {sol.outlet_pressure * bar:.6g} bar; raise {{max_cycles}} or "
+            "give {load_orifice_area}")
     if not eta > 0.0:
         raise ConvergenceError(
-            "operating.outlet_pressure", f"{sol.outlet_pressure * bar:.6g} bar",
+            "outlet_pressure", f"{sol.outlet_pressure * bar:.6g} bar",
             f"the pump does not deliver (eta_v = {eta:.3g}): the leakage at this pressure "
             "exceeds the displacement flow; lower the pressure or the clearances, or raise "
             "the speed")
     if dp_nominal > SUSPICIOUS_ETA_ABOVE and eta > SUSPICIOUS_ETA:
         raise ConvergenceError(
-            "kinematics.angular_step", step_deg,
+            "angular_step", step_deg,
             f"eta_v = {eta:.4g} at {dp_nominal * bar:.3g} bar above the inlet: the shear drag "
             "of thin gaps adds a few percent at most; use a finer angular step")
     if sol.mass_balance_error > settings.mass_balance_promise:
         raise ConvergenceError(
-            "lp.newton_tolerance", f"{settings.newton_tolerance:.3g} Pa",
+            "newton_tolerance", f"{settings.newton_tolerance:.3g} Pa",
             f"the mass balance error over the last cycle is {sol.mass_balance_error:.3g} > "
-            f"{settings.mass_balance_promise:g}; lower lp.newton_tolerance or use a finer "
-            "kinematics.angular_step")
+            f"{settings.mass_balance_promise:g}; lower {{newton_tolerance}} or use a finer "
+            "{angular_step}")
     if not s["min_pressure_pa"] > 0.0:
         raise ConvergenceError(
-            "operating.speed", f"{sol.speed * 30 / math.pi:.6g} rpm",
+            "speed", f"{sol.speed * 30 / math.pi:.6g} rpm",
             f"a tooth space needs a negative absolute pressure ({s['min_pressure_pa'] * bar:.3g}"
             " bar): the inlet cannot fill the spaces at this speed; lower the speed or raise "
-            "operating.inlet_pressure")
+            "{inlet_pressure}")
 
 
 __all__ = ["COARSE_STEP", "LPProblem", "LPSolution", "LPSolverSettings", "MASS_BALANCE_PROMISE",

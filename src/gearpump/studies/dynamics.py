@@ -11,18 +11,20 @@ import xarray as xr
 from gearpump.budget import check_time
 from gearpump.config.schema import PumpInput
 from gearpump.dynamics.linear import modal_analysis
-from gearpump.dynamics.model import N_HARMONICS, DynamicModel, trapped_law
+from gearpump.dynamics.model import N_HARMONICS, DynamicModel
 from gearpump.dynamics.response import simulate_setups
 from gearpump.results.dynamics import ModalResult, SweepResult
-from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.inputs import PUMP_KEYS, dynamic_model, edge_keys, trapped_law
 
 RPM = 2 * math.pi / 60
 
 
 def build_model(pump: PumpInput) -> DynamicModel:
-    return DynamicModel(pump, gear_pair_from_input(pump.gears))
+    """The dynamic model of ``pump`` (:func:`gearpump.studies.inputs.dynamic_model`)."""
+    return dynamic_model(pump)
 
 
+@edge_keys(PUMP_KEYS)
 def run_modal(pump: PumpInput, speeds_rpm=None) -> ModalResult:
     """Natural frequencies and modes at the pump's operating point, plus the frequencies over
     a speed range for the Campbell diagram (bearing damping and load direction vary)."""
@@ -60,10 +62,11 @@ def run_sweep(pump: PumpInput, speeds_rpm, outlet_pressures, trap: str | None = 
     speeds_rpm = np.asarray(speeds_rpm, dtype=float)
     pressures = np.asarray(outlet_pressures, dtype=float)
     setups = []
-    for p in pressures:
-        check_time("the set-up of the sweep's operating points")
-        setups.extend(model.setup(n * RPM, p, law, speed_key=speed_key) for n in speeds_rpm)
-    res = simulate_setups(model, setups, progress=progress)
+    with edge_keys({**PUMP_KEYS, "speed": speed_key}):
+        for p in pressures:
+            check_time("the set-up of the sweep's operating points")
+            setups.extend(model.setup(n * RPM, p, law) for n in speeds_rpm)
+        res = simulate_setups(model, setups, progress=progress)
     npr, ns = len(pressures), len(speeds_rpm)
 
     def grid(key, shape=()):

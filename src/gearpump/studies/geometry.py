@@ -8,29 +8,23 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from gearpump.config.schema import GearsInput, PumpInput
-from gearpump.geometry.gear_pair import GearPair, build_gear_pair
+from gearpump.geometry.gear_pair import GearPair
 from gearpump.kinematics.analysis import analyse_kinematics
 from gearpump.kinematics.closed_form import (
     displacement_closed_form,
     flow_irregularity_closed_form,
 )
 from gearpump.results.geometry import GeometryResult
+from gearpump.studies.inputs import PUMP_KEYS, edge_keys, gear_pair
 
 #: relative disagreement [-] above which a stated displacement is flagged
 DISPLACEMENT_WARNING_TOLERANCE = 0.01
 
 
 def gear_pair_from_input(gears: GearsInput) -> GearPair:
-    """Build the :class:`GearPair` of a validated ``[gears]`` section."""
-    return build_gear_pair(
-        teeth=gears.teeth, normal_module=gears.normal_module,
-        normal_pressure_angle=gears.normal_pressure_angle, facewidth=gears.facewidth,
-        helix_angle=gears.helix_angle, profile_shift=gears.profile_shift,
-        addendum_coefficient=gears.addendum_coefficient,
-        dedendum_coefficient=gears.dedendum_coefficient,
-        root_fillet_coefficient=gears.root_fillet_coefficient,
-        tip_diameter=gears.tip_diameter, center_distance=gears.center_distance,
-        backlash=gears.backlash)
+    """Build the :class:`GearPair` of a validated ``[gears]`` section (refusals name
+    ``gears.*``; :func:`gearpump.studies.inputs.gear_pair`)."""
+    return gear_pair(gears)
 
 
 @dataclass(frozen=True)
@@ -81,6 +75,7 @@ def collect_warnings(pump: PumpInput, pair: GearPair, displacement: float) -> li
     return warnings
 
 
+@edge_keys(PUMP_KEYS)
 def check_pump(pump: PumpInput) -> CheckReport:
     """Validate the geometry of a pump (raises InputError) and report fast derived values."""
     pair = gear_pair_from_input(pump.gears)
@@ -91,6 +86,7 @@ def check_pump(pump: PumpInput) -> CheckReport:
                        warnings=tuple(collect_warnings(pump, pair, disp)))
 
 
+@edge_keys(PUMP_KEYS)
 def run_geometry(pump: PumpInput, progress: bool = False) -> GeometryResult:
     """Full geometry + kinematics analysis of a pump at its ``[kinematics]`` settings."""
     report = check_pump(pump)

@@ -43,7 +43,7 @@ from gearpump.lp.solver import (  # re-exported: the names this module had befor
     solve_periodic,
 )
 from gearpump.lp.tables import CycleTables, cycle_frames
-from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.inputs import PUMP_KEYS, edge_keys, gear_pair, table_inputs
 
 #: default outlet-chamber and line volumes, in displacements per revolution [-]
 DEFAULT_VOLUME_RATIO = 10.0
@@ -148,6 +148,7 @@ def lp_budget(pump: PumpInput, frames: int | None = None) -> dict:
             "max_newton_iterations": int(newton_budget(settings, frames))}
 
 
+@edge_keys(PUMP_KEYS)
 def lp_problem(pump: PumpInput, tables: CycleTables | None = None, use_cache: bool = True,
                eccentricity: np.ndarray | None = None, progress: bool = False,
                workers: int = 1) -> LPProblem:
@@ -156,15 +157,15 @@ def lp_problem(pump: PumpInput, tables: CycleTables | None = None, use_cache: bo
     Checks the LP model's validity (:func:`check_lp_inputs`); ``tables`` given are used, else
     they come from the cache (built with ``workers`` processes when missing).
     """
-    pair = gear_pair_from_input(pump.gears)
+    pair = gear_pair(pump.gears)
     check_lp_inputs(pump, pair)
     op = pump.operating
     lp = pump.lp
     grooves = relief_groove_polygons(pump, pair)
     t_tables0 = time.perf_counter()
     if tables is None:
-        tables = cached_cycle_tables(pair, pump, grooves, use_cache=use_cache, progress=progress,
-                                     workers=workers)
+        tables = cached_cycle_tables(pair, table_inputs(pump), grooves, use_cache=use_cache,
+                                     progress=progress, workers=workers)
     t_tables = time.perf_counter() - t_tables0
     oil = oil_state(pump.oil, op.temperature, op.inlet_pressure)
     disp = displacement_closed_form(pair)
@@ -200,6 +201,7 @@ def lp_problem(pump: PumpInput, tables: CycleTables | None = None, use_cache: bo
                      size_load=size_load, slice_shifts=shifts, preprocessing_time=t_tables)
 
 
+@edge_keys(PUMP_KEYS)
 def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None = None,
              use_cache: bool = True, initial: np.ndarray | None = None,
              sequencing: bool = True, initial_load: float | None = None,
@@ -227,11 +229,13 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
                           sequencing=sequencing and tables is None, progress=progress)
 
 
+@edge_keys(PUMP_KEYS)
 def accept_solution(sol: LPSolution, pump: PumpInput, pressure_match: float | None) -> None:
     """:func:`gearpump.lp.solver.accept_solution` with the settings of ``pump``."""
     solver.accept_solution(sol, solver_settings(pump), pressure_match)
 
 
+@edge_keys(PUMP_KEYS)
 def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True, workers: int = 1):
     """The LP model at the pump file's operating point, as an
     :class:`~gearpump.results.lp.LPResult`. Refuses to return a result that is not finite."""
@@ -246,7 +250,7 @@ def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True, work
     values = [v for v in result.to_dict().values() if isinstance(v, float)]
     if not all(math.isfinite(v) for v in values):
         raise ConvergenceError(
-            "kinematics.angular_step", f"{math.degrees(pump.kinematics.angular_step):.6g} deg",
+            "angular_step", f"{math.degrees(pump.kinematics.angular_step):.6g} deg",
             "the LP model gave a non-finite result; use a finer angular step")
     return result
 

@@ -1,0 +1,142 @@
+"""The adapter between the pump file and the physics core.
+
+The core (geometry, kinematics, physics) takes SI values and frozen dataclasses and knows no
+pump file: it refuses with a :class:`~gearpump.errors.DomainError` naming its own argument
+(``backlash``, ``angular_step``, ``max_cycles``). This module is the one place that
+
+- turns a validated :class:`~gearpump.config.schema.PumpInput` into the core's inputs:
+  :func:`gear_pair_arguments` (the keyword arguments of
+  :func:`~gearpump.geometry.gear_pair.build_gear_pair`), :func:`dynamics_inputs` (the frozen
+  :class:`~gearpump.dynamics.model.DynamicsInputs`), :func:`table_inputs` (the
+  :class:`~gearpump.lp.cache.TableInputs` of the LP geometry tables), :func:`trapped_law`;
+- names the core's fields as the user knows them (:data:`PUMP_KEYS`: field -> pump-file key)
+  and applies the names with :func:`edge_keys`, so that a refusal reads
+  ``gears.backlash = -1 um: must be >= 0`` as it always did.
+"""
+
+from __future__ import annotations
+
+import contextlib
+
+from gearpump.config.schema import GearsInput, PumpInput
+from gearpump.dynamics.model import DynamicModel, DynamicsInputs
+from gearpump.errors import DomainError, InputError
+from gearpump.geometry.gear_pair import GearPair, build_gear_pair
+from gearpump.loads.analytical import TrappedPressureLaw
+from gearpump.lp.cache import TableInputs
+
+#: the arguments of build_gear_pair, each a key of [gears] of the same name
+GEAR_FIELDS = ("teeth", "normal_module", "normal_pressure_angle", "facewidth", "helix_angle",
+               "profile_shift", "addendum_coefficient", "dedendum_coefficient",
+               "root_fillet_coefficient", "tip_diameter", "center_distance", "backlash")
+
+#: fields of DynamicsInputs read from [dynamics] under the same name
+_DYNAMICS_SECTION_FIELDS = (
+    "mesh_stiffness", "mesh_damping_ratio", "bearing_stiffness_ratio",
+    "bearing_stiffness_pattern", "bearing_damping_pattern", "bearing_load_angle",
+    "shaft_torsional_stiffness", "shaft_diameter", "shaft_length", "shear_modulus",
+    "shaft_damping_ratio", "masses", "inertias", "density", "pressurizing_zone_angle",
+    "steps_per_mesh_period", "steady_state_tolerance", "max_mesh_periods")
+
+#: core field -> pump-file key: every field a core refusal names (as its field or inside
+#: its rule). tests/unit/test_inputs_adapter.py checks that each key is in the schema.
+PUMP_KEYS: dict[str, str] = {
+    **{f: f"gears.{f}" for f in GEAR_FIELDS},
+    "pair": "gears",
+    "angular_step": "kinematics.angular_step",
+    "flank_points": "kinematics.flank_points",
+    "axial_slices": "kinematics.axial_slices",
+    "speed": "operating.speed",
+    "outlet_pressure": "operating.outlet_pressure",
+    "inlet_pressure": "operating.inlet_pressure",
+    "outlet_port_angle": "casing.outlet_port_angle",
+    "inlet_port_angle": "casing.inlet_port_angle",
+    **{f: f"dynamics.{f}" for f in _DYNAMICS_SECTION_FIELDS},
+    "dynamic_model": "dynamics",
+    "max_cycles": "lp.max_cycles",
+    "periodic_tolerance": "lp.periodic_tolerance",
+    "newton_tolerance": "lp.newton_tolerance",
+    "load_orifice_area": "lp.load_orifice_area",
+}
+
+#: names the CLI adds: the run budget is its --max-time
+CLI_FLAGS: dict[str, str] = {"max_time": "--max-time"}
+
+
+@contextlib.contextmanager
+def edge_keys(names: dict[str, str] = PUMP_KEYS):
+    """Re-raise a :class:`~gearpump.errors.DomainError` of the enclosed core calls with its
+    fields shown under ``names`` (same class: a ConvergenceError stays one, and an
+    InputError); also a decorator. Names given by an inner ``edge_keys`` win, so a study can
+    say ``speed -> "--speeds"`` while the CLI around it says ``max_time -> "--max-time"``."""
+    try:
+        yield
+    except DomainError as exc:
+        named = exc.named(names)
+        if named is exc:
+            raise
+        raise named.with_traceback(exc.__traceback__) from None
+
+
+# ----------------------------------------------------------------------------- geometry
+
+def gear_pair_arguments(gears: GearsInput) -> dict:
+    """The keyword arguments of :func:`~gearpump.geometry.gear_pair.build_gear_pair` (SI)."""
+    return {name: getattr(gears, name) for name in GEAR_FIELDS}
+
+
+@edge_keys(PUMP_KEYS)
+def gear_pair(gears: GearsInput) -> GearPair:
+    """The :class:`GearPair` of a validated ``[gears]`` section; refusals name ``gears.*``."""
+    return build_gear_pair(**gear_pair_arguments(gears))
+
+
+# ----------------------------------------------------------------------------- LP tables
+
+def table_inputs(pump: PumpInput) -> TableInputs:
+    """The LP table builder's inputs besides the pair and the grooves: port angles [rad],
+    angular step [rad], flank points."""
+    return TableInputs(outlet_port_angle=pump.casing.outlet_port_angle,
+                       inlet_port_angle=pump.casing.inlet_port_angle,
+                       angular_step=pump.kinematics.angular_step,
+                       flank_points=pump.kinematics.flank_points)
+
+
+# ----------------------------------------------------------------------------- dynamics
+
+def dynamics_inputs(pump: PumpInput) -> DynamicsInputs:
+    """The dynamic model's SI inputs: ``[dynamics]``, the outlet port angle, the axial
+    slices of a helical pair and the inlet pressure."""
+    d = pump.dynamics
+    values = {name: getattr(d, name) for name in _DYNAMICS_SECTION_FIELDS}
+    return DynamicsInputs(**values, drag=(d.drag_a1, d.drag_a2, d.drag_a3),
+                          outlet_port_angle=pump.casing.outlet_port_angle,
+                          axial_slices=pump.kinematics.axial_slices,
+                          inlet_pressure=pump.operating.inlet_pressure)
+
+
+@edge_keys(PUMP_KEYS)
+def dynamic_model(pump: PumpInput, n_table: int = 1024) -> DynamicModel:
+    """The 6-DOF model of ``pump`` (its pair and its dynamics inputs)."""
+    return DynamicModel(dynamics_inputs(pump), gear_pair(pump.gears), n_table=n_table)
+
+
+def trapped_law(pump: PumpInput, case: str | None = None,
+                case_key: str = "trap") -> TrappedPressureLaw:
+    """The peak-overpressure law named by ``case`` (default: the pump file's choice);
+    ``case_key`` names where ``case`` came from (the edge passes its own name), for the
+    refusal of an unknown case."""
+    if case is None:
+        case, case_key = pump.dynamics.trapped_pressure, "dynamics.trapped_pressure"
+    if case == "none":
+        return TrappedPressureLaw()
+    if case not in pump.dynamics.trap_cases:
+        raise InputError(case_key, case, "must be none or one of "
+                         + ", ".join(sorted(pump.dynamics.trap_cases)))
+    c = pump.dynamics.trap_cases[case]
+    return TrappedPressureLaw(kind=c.kind, overpressure=c.overpressure, slope=c.slope,
+                              knee_speed=c.knee_speed)
+
+
+__all__ = ["CLI_FLAGS", "GEAR_FIELDS", "PUMP_KEYS", "dynamic_model", "dynamics_inputs",
+           "edge_keys", "gear_pair", "gear_pair_arguments", "table_inputs", "trapped_law"]
