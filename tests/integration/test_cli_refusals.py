@@ -10,6 +10,7 @@ import pytest
 from gearpump.budget import check_time, remaining_time, time_budget
 from gearpump.cli.main import main
 from gearpump.errors import BudgetError, InputError, abbreviate
+from gearpump.studies.inputs import CLI_FLAGS, PUMP_KEYS
 
 ROOT = Path(__file__).resolve().parents[2]
 CH2 = ROOT / "examples" / "ch2_table1.toml"
@@ -115,8 +116,12 @@ def test_time_budget_stops_work_and_closes():
         time.sleep(0.02)
         with pytest.raises(BudgetError) as info:
             check_time("a test loop")
-    assert isinstance(info.value, InputError) and info.value.key == "--max-time"
+    # the core names its field; the CLI's names give the flag and the pump-file key
+    assert isinstance(info.value, InputError) and info.value.field == "max_time"
     assert "a test loop" in info.value.rule
+    shown = info.value.named({**PUMP_KEYS, **CLI_FLAGS}).one_line()
+    assert shown.startswith('--max-time = "0.01 s": ')
+    assert shown.endswith("or use a coarser kinematics.angular_step")
     assert remaining_time() is None
 
 

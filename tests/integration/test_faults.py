@@ -367,7 +367,7 @@ def test_a_spent_time_budget_stops_the_pool():
     from gearpump.parallel import map_in_processes
 
     start = time.monotonic()
-    with pytest.raises(BudgetError, match="max-time"), time_budget(1.0):
+    with pytest.raises(BudgetError, match="^max_time = "), time_budget(1.0):
         map_in_processes(_job, [1, 2, 3, 4], workers=2)     # each job would take 30 s
     assert time.monotonic() - start < 15
 
