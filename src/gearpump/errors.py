@@ -85,6 +85,10 @@ def field_name(field: str, names: dict[str, str]) -> str:
 class DomainError(InputError):
     """A refusal of the physics core, naming its own argument, not a pump-file key.
 
+    ``key`` and ``rule`` are the shown ones (fields replaced by their names), so a caught
+    DomainError reads like any :class:`InputError`; ``field`` and ``template`` keep the
+    neutral forms.
+
     Parameters
     ----------
     field : str
@@ -96,10 +100,6 @@ class DomainError(InputError):
         {max_cycles}"``) and is shown under the name the edge gives it.
     names : dict or None
         Field -> the name the user knows (pump-file key or CLI flag); set by :meth:`named`.
-
-    ``key`` and ``rule`` are the shown ones (fields replaced by their names), so a caught
-    DomainError reads like any :class:`InputError`; ``field`` and ``template`` keep the
-    neutral forms.
     """
 
     def __init__(self, field: str, value: object, rule: str, names: dict | None = None):
