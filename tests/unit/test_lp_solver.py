@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from gearpump.config import load_pump_file
-from gearpump.errors import ConvergenceError
+from gearpump.errors import ConvergenceError, GeometryError, KinematicsError
 from gearpump.lp import solver
 from gearpump.lp.postprocess import summarise
 from gearpump.lp.solver import LPSolverSettings, newton_budget, solve_periodic
@@ -113,6 +113,33 @@ def test_grid_sequencing_builds_the_coarse_step_first_and_reaches_the_same_state
     assert summarise(seq)["volumetric_efficiency"] == pytest.approx(
         summarise(sol)["volumetric_efficiency"], abs=1e-5)
     assert seq.preprocessing_time > 0.0
+
+
+def test_a_coarse_step_that_cannot_resolve_the_mesh_starts_the_fine_run_cold():
+    """Sequencing falls back to a cold start only on a refusal of the angular step (a
+    KinematicsError whose field is angular_step, or that error as the edge names it); any
+    other refusal of the coarse build is the user's."""
+    settings, sol = base()
+    settings = dataclasses.replace(settings, coarse_step=math.radians(2.0))
+    pump, steps = pump_at(), []
+
+    def build(refusal):
+        def make(step):
+            steps.append(step)
+            if step != settings.angular_step:
+                raise refusal
+            return lp_problem(pump)
+        return make
+
+    coarse = KinematicsError("angular_step", "2 deg", "too coarse for this pair")
+    for refusal in (coarse, coarse.named(PUMP_KEYS)):
+        steps.clear()
+        cold = solve_periodic(build(refusal), settings, pump.gears.teeth[0], sequencing=True)
+        assert steps == [math.radians(2.0), settings.angular_step]
+        assert cold.cycles == sol.cycles and np.array_equal(cold.pressures, sol.pressures)
+    other = GeometryError("backlash", "1 um", "impossible")
+    with pytest.raises(GeometryError):
+        solve_periodic(build(other), settings, pump.gears.teeth[0], sequencing=True)
 
 
 def test_the_cycle_limit_and_the_newton_limits_come_from_the_settings():
