@@ -10,6 +10,7 @@ strict: true
 
 theme:
   name: material
+  font: false   # no web fonts from a font CDN: the system fonts, offline
   features:
     - navigation.sections
     - content.code.copy
@@ -17,10 +18,12 @@ theme:
 hooks:
   - docs/tutorials/_percent_pages.py
   - docs/api/_sphinx_roles.py
+  - docs/assets/_offline_math.py
 
 exclude_docs: |
   tutorials/_*.py
   api/_*.py
+  assets/_*.py
 
 markdown_extensions:
   - admonition
@@ -31,8 +34,10 @@ markdown_extensions:
       generic: true
   - pymdownx.superfences
 
+# MathJax is served from the site (docs/assets/_offline_math.py adds it from the
+# django-static-mathjax package): the built docs render math with no network
 extra_javascript:
-  - https://unpkg.com/mathjax@3/es5/tex-mml-chtml.js
+  - assets/mathjax/tex-mml-chtml.js
 
 plugins:
   - search

@@ -9,6 +9,7 @@ build the site.
 
 import math
 import os
+import re
 import runpy
 import subprocess
 import sys
@@ -179,3 +180,45 @@ def test_mkdocs_build_strict(tmp_path):
     api = (site / "api" / "functions" / "index.html").read_text(encoding="utf-8")
     assert "run_lp" in api and "volumetric efficiency" in api   # rendered from the docstrings
     assert ":func:" not in api and ":class:" not in api            # Sphinx roles dropped
+    assert_offline(site)
+
+
+SCRIPT_SRC = re.compile(r"<script\b[^>]*\bsrc\s*=\s*[\"']?([^\"'\s>]+)", re.IGNORECASE)
+STYLESHEET = re.compile(r"<link\b(?=[^>]*\bstylesheet\b)[^>]*\bhref\s*=\s*[\"']?([^\"'\s>]+)",
+                        re.IGNORECASE)
+REMOTE = re.compile(r"^(?:https?:)?//", re.IGNORECASE)
+
+
+def assert_offline(site: Path) -> None:
+    """No page loads a script or a style sheet from the network; MathJax is served locally."""
+    pages = sorted(site.rglob("*.html"))
+    assert len(pages) > 10
+    math_pages = 0
+    for page in pages:
+        html = page.read_text(encoding="utf-8")
+        scripts = SCRIPT_SRC.findall(html)
+        remote = [url for url in scripts + STYLESHEET.findall(html) if REMOTE.match(url)]
+        assert not remote, f"{page.relative_to(site)} loads {remote}"
+        local = [url for url in scripts if url.endswith("assets/mathjax/tex-mml-chtml.js")]
+        if local:
+            math_pages += 1
+            # the relative URL resolves to the bundle inside the site
+            assert (page.parent / local[0]).resolve().is_file() or local[0].startswith("/")
+    assert math_pages >= len(pages) - 1
+    mathjax = site / "assets" / "mathjax"
+    assert (mathjax / "LICENSE").is_file()
+    assert len(list((mathjax / "output" / "chtml" / "fonts" / "woff-v2").glob("*.woff"))) > 10
+    assert (mathjax / "input" / "tex" / "extensions" / "boldsymbol.js").is_file()   # autoloaded
+
+
+def test_offline_check_sees_a_remote_script(tmp_path):
+    """The check above fails on a page that loads a script from a CDN (so it can fail)."""
+    page = tmp_path / "a" / "index.html"
+    page.parent.mkdir()
+    page.write_text('<script src="https://cdn.example/x.js"></script>', encoding="utf-8")
+    for extra in range(11):
+        (tmp_path / f"{extra}.html").write_text("<p>no script</p>", encoding="utf-8")
+    with pytest.raises(AssertionError, match="cdn.example"):
+        assert_offline(tmp_path)
+    assert SCRIPT_SRC.findall("<script defer src='//x.org/m.js'>") == ["//x.org/m.js"]
+    assert STYLESHEET.findall('<link href="http://f.org/a.css" rel="stylesheet">') == ["http://f.org/a.css"]
