@@ -32,9 +32,9 @@ def involute(pressure_angle):
 
 
 def inverse_involute(value, tolerance: float = 1e-15, max_iterations: int = 60):
-    r"""Inverse of the involute function: the angle :math:`\alpha` with
-    :math:`\tan\alpha - \alpha = v`.
+    r"""Inverse of the involute function.
 
+    Returns the angle :math:`\alpha` with :math:`\tan\alpha - \alpha = v` (ISO 21771:2007 §4).
     Newton iteration on :math:`f(\alpha) = \tan\alpha - \alpha - v`, with
     :math:`f'(\alpha) = \tan^2\alpha`, started from Cheng's approximation
     :math:`\alpha_0 = (3v)^{1/3}` which is accurate to about 1 % below 60 deg. The
@@ -45,6 +45,10 @@ def inverse_involute(value, tolerance: float = 1e-15, max_iterations: int = 60):
     ----------
     value : float or ndarray
         :math:`\operatorname{inv}\alpha` [rad], >= 0.
+    tolerance : float
+        Relative step size that ends the iteration [-].
+    max_iterations : int
+        Newton steps at most [-].
 
     Returns
     -------
@@ -129,8 +133,28 @@ def radius_of_zero_thickness(base_radius, reference_radius, reference_thickness,
                              transverse_pressure_angle):
     r"""Radius at which the two involutes of a tooth meet (the tooth is pointed).
 
-    Solves :math:`\operatorname{inv}\alpha_y = s_t/(2r) + \operatorname{inv}\alpha_t` and
-    returns :math:`r_b / \cos\alpha_y` [m].
+    Solves :math:`\psi_y = 0` of :func:`half_thickness_angle`, i.e.
+
+    .. math:: \operatorname{inv}\alpha_y = \frac{s_t}{2r} + \operatorname{inv}\alpha_t,
+              \qquad r_y = r_b / \cos\alpha_y
+
+    (ISO 21771:2007 §4, the tooth thickness half-angle set to zero).
+
+    Parameters
+    ----------
+    base_radius : float
+        Base radius :math:`r_b` [m].
+    reference_radius : float
+        Reference (pitch) radius :math:`r` [m].
+    reference_thickness : float
+        Transverse arc tooth thickness on the reference circle :math:`s_t` [m].
+    transverse_pressure_angle : float
+        :math:`\alpha_t` [rad].
+
+    Returns
+    -------
+    float
+        Radius of the pointed tooth :math:`r_y` [m].
     """
     target = reference_thickness / (2.0 * reference_radius) + involute(transverse_pressure_angle)
     return base_radius / np.cos(inverse_involute(target))

@@ -26,9 +26,12 @@ def involute_flank(pair: GearPair, gear: int, radius):
     .. math:: \mathbf{p}(r_y) = r_y(\cos\psi_y, \sin\psi_y), \quad
               \psi_y = \frac{s_t}{2r} + \operatorname{inv}\alpha_t - \operatorname{inv}\alpha_y
 
+    (ISO 21771:2007 §4; Litvin & Fuentes ch. 10.)
+
     Parameters
     ----------
     pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
     gear : int
         0 (driving) or 1 (driven).
     radius : array_like
@@ -37,7 +40,7 @@ def involute_flank(pair: GearPair, gear: int, radius):
     Returns
     -------
     ndarray, shape (n, 2)
-        [m], gear frame.
+        Flank points [m], gear frame.
     """
     r = np.asarray(radius, dtype=float)
     psi = pair.half_thickness_angle(gear, r)
@@ -45,9 +48,23 @@ def involute_flank(pair: GearPair, gear: int, radius):
 
 
 def trochoid_fillet(pair: GearPair, gear: int, n_fillet: int = 40, n_root: int = 6):
-    """Root land and trochoidal fillet of the upper flank of tooth 0, from the involute
-    start (form radius; on an undercut gear the point where the fillet cuts the involute)
-    down to the middle of the adjacent tooth space.
+    """Return the root land and trochoidal fillet of the upper flank of tooth 0.
+
+    The curve runs from the involute start (form radius; on an undercut gear the point where
+    the fillet cuts the involute) down to the middle of the adjacent tooth space. It is the
+    envelope of the rack tip rounding in generating motion (Litvin & Fuentes ch. 10,
+    :mod:`gearpump.geometry.generation`).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    gear : int
+        0 (driving) or 1 (driven).
+    n_fillet : int
+        Points on the rack tip rounding [-].
+    n_root : int
+        Points on the rack tip land, i.e. the gear root land [-].
 
     Returns
     -------
@@ -70,9 +87,24 @@ def _arc(radius, angle_start, angle_end, n):
 
 def upper_half_outline(pair: GearPair, gear: int, flank_points: int = 120,
                        fillet_points: int = 40, tip_points: int = 8) -> np.ndarray:
-    """Upper half of tooth 0 from the tip centre (angle 0) to the space centre (pi/z).
+    """Return the upper half of tooth 0 from the tip centre (angle 0) to the space centre (pi/z).
 
+    Tip land, involute flank (:func:`involute_flank`) and fillet (:func:`trochoid_fillet`).
     The involute is sampled uniformly in roll angle, which gives nearly uniform arc length.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    gear : int
+        0 (driving) or 1 (driven).
+    flank_points, fillet_points, tip_points : int
+        Points on the involute, the fillet and the tip land [-].
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        Outline points [m], gear frame, from the tip centre to the space centre.
     """
     rb, ra = pair.base_radius[gear], pair.tip_radius[gear]
     rform = pair.form_radius[gear]
@@ -87,8 +119,25 @@ def upper_half_outline(pair: GearPair, gear: int, flank_points: int = 120,
 
 
 def tooth_outline(pair: GearPair, gear: int, **kw) -> np.ndarray:
-    """Closed counter-clockwise outline of tooth 0 from space centre (-pi/z) to (+pi/z),
-    without the final point (so that teeth can be concatenated)."""
+    """Return the counter-clockwise outline of tooth 0 from space centre (-pi/z) to (+pi/z).
+
+    The upper half (:func:`upper_half_outline`) and its mirror image about the x axis, without
+    the final point, so that teeth can be concatenated.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    gear : int
+        0 (driving) or 1 (driven).
+    **kw
+        Point counts passed to :func:`upper_half_outline`.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        Outline points [m], gear frame.
+    """
     upper = upper_half_outline(pair, gear, **kw)
     lower = upper[::-1] * np.array([1.0, -1.0])
     return np.vstack([lower, upper[1:-1]])
@@ -96,8 +145,28 @@ def tooth_outline(pair: GearPair, gear: int, **kw) -> np.ndarray:
 
 def gear_outline(pair: GearPair, gear: int, rotation: float = 0.0, teeth=None,
                  **kw) -> np.ndarray:
-    """Outline of the whole gear (or of the listed tooth indices) rotated by ``rotation``
-    [rad] about its own centre, in the gear frame. Counter-clockwise, open ring."""
+    """Return the outline of the whole gear, or of the listed teeth, rotated about its centre.
+
+    Tooth ``k`` is :func:`tooth_outline` turned by ``rotation + 2 pi k / z``.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    gear : int
+        0 (driving) or 1 (driven).
+    rotation : float
+        Rotation of the gear about its own centre [rad], counter-clockwise.
+    teeth : iterable of int, optional
+        Tooth indices to draw; all ``z`` teeth when omitted.
+    **kw
+        Point counts passed to :func:`upper_half_outline`.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        Counter-clockwise open ring of points [m], gear frame.
+    """
     z = pair.teeth[gear]
     tooth = tooth_outline(pair, gear, **kw)
     idx = range(z) if teeth is None else teeth
@@ -110,8 +179,23 @@ def gear_outline(pair: GearPair, gear: int, rotation: float = 0.0, teeth=None,
 
 
 def tooth_area_exact(pair: GearPair, gear: int) -> float:
-    """Area of one tooth space between the tip circle and the gear outline [m^2], by the
-    shoelace formula on a very finely sampled outline (used as a reference in tests)."""
+    r"""Return the area of one tooth space between the tip circle and the gear outline.
+
+    :math:`A = (\pi r_a^2 - A_{gear}) / z`, with the gear area :math:`A_{gear}` by the
+    shoelace formula on a very finely sampled outline (a reference for the tests).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    gear : int
+        0 (driving) or 1 (driven).
+
+    Returns
+    -------
+    float
+        Tooth-space area [m^2].
+    """
     outline = gear_outline(pair, gear, flank_points=2000, fillet_points=800, tip_points=400)
     x, y = outline[:, 0], outline[:, 1]
     body = 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))

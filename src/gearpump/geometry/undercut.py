@@ -1,7 +1,7 @@
-"""Where the involute of a rack-generated gear starts: form radius and undercut.
+r"""Where the involute of a rack-generated gear starts: form radius and undercut.
 
 The straight flank of the rack generates the involute only down to the rack line through the
-interference point (where the line of action touches the base circle), :math:`r\\sin^2\\alpha_t`
+interference point (where the line of action touches the base circle), :math:`r\sin^2\alpha_t`
 below the rolling line. When the end of the straight flank (its tangent point with the tip
 rounding) stays above that line, the involute starts where that point touches it, the
 **form radius**, and the trochoidal fillet joins it tangentially there. When it reaches
@@ -13,7 +13,7 @@ inside the involute: contact there is lost and the path of contact is shortened
 (:func:`gearpump.geometry.gear_pair.build_gear_pair`).
 
 Gear frame of :mod:`gearpump.geometry.outline`: tooth 0 centred on +x, its upper flank at the
-polar angle :math:`\\psi(r)` (:func:`gearpump.geometry.involute.half_thickness_angle`).
+polar angle :math:`\psi(r)` (:func:`gearpump.geometry.involute.half_thickness_angle`).
 Lengths [m], angles [rad].
 """
 
@@ -39,15 +39,22 @@ _SAMPLES = 257
 
 @dataclass(frozen=True)
 class InvoluteStart:
-    """Start of the usable involute of one gear.
+    r"""Start of the usable involute of one gear (Litvin & Fuentes §10.6, §11.4).
 
-    radius : :math:`r_F` [m], the form radius (on an undercut gear, where the fillet cuts the
-        involute). roll_angle : :math:`u_F = \\sqrt{r_F^2 - r_b^2}/r_b` [rad].
-    fillet_end : normal angle :math:`\\varphi^*` [rad] of the rack rounding point that cuts
-        the fillet end (:math:`-\\alpha_n` without undercut).
-    undercut : whether the rounding cuts into the involute.
-    fillet_thickness : smallest tooth thickness :math:`2 r\\theta` along the fillet [m]
-        (<= 0: the fillets of the two flanks meet, the tooth is cut off).
+    Attributes
+    ----------
+    radius : float
+        Form radius :math:`r_F` [m] (on an undercut gear, where the fillet cuts the involute).
+    roll_angle : float
+        Roll angle :math:`u_F = \sqrt{r_F^2 - r_b^2}/r_b` [rad].
+    fillet_end : float
+        Normal angle :math:`\varphi^*` [rad] of the rack rounding point that cuts the fillet
+        end (:math:`-\alpha_n` without undercut).
+    undercut : bool
+        Whether the rounding cuts into the involute.
+    fillet_thickness : float
+        Smallest tooth thickness :math:`2 r\theta` along the fillet [m] (<= 0: the fillets of
+        the two flanks meet, the tooth is cut off).
     """
 
     radius: float
@@ -60,8 +67,37 @@ class InvoluteStart:
 def fillet_points(normal_angle, *, teeth, reference_radius, generating_shift, normal_module,
                   normal_pressure_angle, helix_angle, dedendum_coefficient,
                   root_fillet_coefficient) -> np.ndarray:
-    """Gear-frame points [m] of the upper-flank fillet of tooth 0 cut by the rack rounding
-    points of normal angles ``normal_angle`` [rad], shape (n, 2)."""
+    r"""Return the points of the upper-flank fillet of tooth 0 cut by given rack rounding points.
+
+    Each rack rounding point is carried through the generating motion to the point where its
+    normal passes through the pitch point (the envelope condition, Litvin & Fuentes §10.6).
+
+    Parameters
+    ----------
+    normal_angle : array_like
+        Normal angles :math:`\varphi` of the rack rounding points [rad].
+    teeth : int
+        Number of teeth :math:`z` [-].
+    reference_radius : float
+        Reference (pitch) radius :math:`r` [m].
+    generating_shift : float
+        Generating profile shift coefficient :math:`x_E` [-].
+    normal_module : float
+        Normal module :math:`m_n` [m].
+    normal_pressure_angle : float
+        Normal pressure angle :math:`\alpha_n` [rad].
+    helix_angle : float
+        Helix angle :math:`\beta` [rad] (0 for spur gears).
+    dedendum_coefficient : float
+        Rack addendum (gear dedendum) coefficient :math:`h_{fP}^*` [-].
+    root_fillet_coefficient : float
+        Rack tip rounding radius coefficient :math:`\rho^* = \rho / m_n` [-].
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        Fillet points [m], gear frame.
+    """
     xi, eta, nx, ny = rack_fillet_points(normal_module, normal_pressure_angle, helix_angle,
                                          dedendum_coefficient, root_fillet_coefficient,
                                          normal_angle)
@@ -74,6 +110,26 @@ def flank_end_depth(generating_shift, normal_module, normal_pressure_angle,
     r"""Depth :math:`r - y_T` [m] of the end of the straight rack flank below the rolling line.
 
     .. math:: r - y_T = -(x_E m_n + \eta_c - \rho\sin\alpha_n)
+
+    with :math:`\eta_c` the rack rounding centre height (Litvin & Fuentes §10.6).
+
+    Parameters
+    ----------
+    generating_shift : float
+        Generating profile shift coefficient :math:`x_E` [-].
+    normal_module : float
+        Normal module :math:`m_n` [m].
+    normal_pressure_angle : float
+        Normal pressure angle :math:`\alpha_n` [rad].
+    dedendum_coefficient : float
+        Rack addendum (gear dedendum) coefficient :math:`h_{fP}^*` [-].
+    root_fillet_coefficient : float
+        Rack tip rounding radius coefficient :math:`\rho^* = \rho / m_n` [-].
+
+    Returns
+    -------
+    float
+        Depth of the flank end below the rolling line [m].
     """
     _, eta_c = rack_fillet_centre(normal_module, normal_pressure_angle, dedendum_coefficient,
                                   root_fillet_coefficient)
@@ -95,7 +151,38 @@ def involute_start(*, teeth, reference_radius, base_radius, reference_thickness,
     With undercut, :math:`r_F` is the largest radius above :math:`r_b` where the fillet
     :math:`\mathbf p(\varphi)` (rack rounding envelope) crosses from inside the involute to
     outside, the root of :math:`\theta(\varphi) - \psi(|\mathbf p(\varphi)|)` bracketed on
-    samples and refined by Brent's method.
+    samples and refined by Brent's method (Litvin & Fuentes §10.6, §11.4).
+
+    Parameters
+    ----------
+    teeth : int
+        Number of teeth :math:`z` [-].
+    reference_radius : float
+        Reference (pitch) radius :math:`r` [m].
+    base_radius : float
+        Base radius :math:`r_b` [m].
+    reference_thickness : float
+        Transverse arc tooth thickness on the reference circle :math:`s_t` [m].
+    transverse_pressure_angle : float
+        Transverse pressure angle :math:`\alpha_t` [rad].
+    generating_shift : float
+        Generating profile shift coefficient :math:`x_E` [-].
+    normal_module : float
+        Normal module :math:`m_n` [m].
+    normal_pressure_angle : float
+        Normal pressure angle :math:`\alpha_n` [rad].
+    helix_angle : float
+        Helix angle :math:`\beta` [rad] (0 for spur gears).
+    dedendum_coefficient : float
+        Rack addendum (gear dedendum) coefficient :math:`h_{fP}^*` [-].
+    root_fillet_coefficient : float
+        Rack tip rounding radius coefficient :math:`\rho^* = \rho / m_n` [-].
+
+    Returns
+    -------
+    InvoluteStart
+        Form radius [m], roll angle [rad], fillet end [rad], undercut flag and the thinnest
+        fillet thickness [m].
     """
     cut = dict(teeth=teeth, reference_radius=reference_radius, generating_shift=generating_shift,
                normal_module=normal_module, normal_pressure_angle=normal_pressure_angle,
@@ -154,6 +241,18 @@ def mesh_overlap_area(pair, samples: int = 32) -> float:
     around the line of centres, at ``samples`` angles over a pitch. Conjugate flanks only
     touch (their polygons lie inside the true curves), so any positive area is interference:
     a mating tip cutting into the (undercut) root.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    samples : int
+        Gear angles over one angular pitch [-].
+
+    Returns
+    -------
+    float
+        Largest overlap area over the samples [m^2] (0 without interference).
     """
     from shapely.geometry import Polygon
 

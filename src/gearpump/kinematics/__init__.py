@@ -1,5 +1,8 @@
-"""Kinematics of the gear pair over a revolution: tooth-space volumes, kinematic flow,
-trapped volume, flank distance, displacement (numerical and closed form)."""
+"""Kinematics of the gear pair over a revolution.
+
+Tooth-space volumes, kinematic flow, trapped volume, flank distance, displacement (numerical
+and closed form).
+"""
 
 from gearpump.kinematics.analysis import analyse_kinematics
 from gearpump.kinematics.closed_form import (

@@ -29,13 +29,25 @@ KINEMATIC_MIN_BACKLASH_PER_MODULE = 2e-4
 
 
 def with_minimum_backlash(pair: GearPair, minimum: float | None = None) -> GearPair:
-    r"""The same pair with at least ``minimum`` [m] normal backlash, made by thinning
-    (default :math:`\min(0.2\,\mu m,\; 2\cdot10^{-4} m_n)`).
+    r"""Return the same pair with at least ``minimum`` normal backlash, made by thinning the teeth.
 
-    A tight mesh touches on both flanks; real pumps and ideal relief grooves see single-flank
+    The default minimum is :math:`\min(0.2\,\mu m,\; 2\cdot10^{-4} m_n)`. A tight mesh touches on both flanks; real pumps and ideal relief grooves see single-flank
     contact, so the kinematics of a zero-backlash pair is taken as its limit of vanishing
     backlash. For the Table 1 pump 0.2 um changes the full tooth space by 3e-5 and the
     displacement by 4e-7 (relative).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    minimum : float, optional
+        Smallest normal backlash [m].
+
+    Returns
+    -------
+    GearPair
+        ``pair`` itself when its backlash is already at least ``minimum``, else a pair rebuilt
+        with that backlash.
     """
     if minimum is None:
         minimum = min(KINEMATIC_MIN_BACKLASH,
@@ -61,13 +73,19 @@ def _sum_slices(values: np.ndarray, shifts: np.ndarray) -> np.ndarray:
 def analyse_kinematics(pair: GearPair, speed: float, angular_step: float = math.radians(0.1),
                        axial_slices: int = 24, flank_points: int = 120,
                        progress: bool = False) -> KinematicsResult:
-    """Tooth-space volumes, kinematic flow and trapped volume over a revolution.
+    r"""Compute tooth-space volumes, kinematic flow and trapped volume over a revolution.
+
+    The outlet flow is the rate at which the tooth spaces open to the outlet shrink (the
+    kinematic flow of an ideal pump, thesis §3.2, Eqns 27-29 with no leakage); it is checked
+    against the closed forms of :mod:`gearpump.kinematics.closed_form` (the displacement
+    replaces thesis Eqn 19).
 
     Parameters
     ----------
     pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
     speed : float
-        Driving-gear speed :math:`\\omega_1` [rad/s] (flows scale linearly with it).
+        Driving-gear speed :math:`\omega_1` [rad/s] (flows scale linearly with it).
     angular_step : float
         Requested angular step [rad]; rounded so that a mesh cycle has an integer number
         of steps.
@@ -75,6 +93,14 @@ def analyse_kinematics(pair: GearPair, speed: float, angular_step: float = math.
         Number of axial slices for helical gears [-] (ignored for spur gears).
     flank_points : int
         Points per involute flank [-].
+    progress : bool
+        Show a progress bar over the mesh cycle.
+
+    Returns
+    -------
+    KinematicsResult
+        Volumes [m^3], their rates [m^3/rad], flows [m^3/s] and the trapped volume [m^3]
+        against the driving-gear angle [rad], with the closed-form checks in ``attrs``.
     """
     z1, z2 = pair.teeth
     pair = with_minimum_backlash(pair)

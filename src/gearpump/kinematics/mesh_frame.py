@@ -1,8 +1,8 @@
-"""One frame of the meshing gear pair as planar regions (transverse section).
+r"""One frame of the meshing gear pair as planar regions (transverse section).
 
 At a driving-gear angle the fluid region near the mesh is
 
-.. math:: F = (S_1 \\cup S_2) \\setminus (B_1 \\cup B_2 \\cup \\text{seals})
+.. math:: F = (S_1 \cup S_2) \setminus (B_1 \cup B_2 \cup \text{seals})
 
 where :math:`S_i` is the sector of gear *i*'s tip circle that spans the teeth near the mesh,
 :math:`B_i` the solid gear (exact involute + trochoid outline) and the seals are discs of
@@ -15,7 +15,7 @@ the space volumes of both gears add up to the fluid volume, and on gear 1's side
 the part of gear 2's tip disc lies inside gear 1's tip disc.
 
 Connected components of :math:`F` classify the fluid: components touching the outer boundary
-of :math:`D_1 \\cup D_2` are open to a chamber (outlet side y < 0, inlet side y > 0 in the pump
+of :math:`D_1 \cup D_2` are open to a chamber (outlet side y < 0, inlet side y > 0 in the pump
 frame); components that do not are the trapped volume(s).
 
 Lengths [m], areas [m^2], angles [rad].
@@ -51,7 +51,31 @@ def _sector(centre, radius, a0, a1, max_step=2e-3):
 
 @dataclass(frozen=True)
 class MeshTemplates:
-    """Everything about the pair that does not change from frame to frame."""
+    """Everything about the pair that does not change from frame to frame.
+
+    Attributes
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    tooth : tuple of ndarray, shape (n, 2)
+        Outline of tooth 0 of each gear [m], gear frames, tip lands inflated by < 0.05 um.
+    flank_upper : tuple of ndarray, shape (n, 2)
+        Upper flank (with the fillet) of tooth 0 of each gear [m].
+    teeth1, teeth2 : tuple of int
+        Tooth indices of gear 1 and gear 2 kept near the mesh.
+    chord_x : float
+        x of the common chord of the tip circles [m].
+    cusp_y : float
+        abs(y) of the tip-circle intersections [m].
+    seal_radius : float
+        Radius of the sealing discs at the contact points [m].
+    psi_w : tuple of float
+        Half-thickness angles at the operating pitch radii [rad].
+    double_flank : bool
+        Whether both flanks are in contact (never, by construction; see the source).
+    lens_half_angle : tuple of float
+        Half-angle of the tip-circle overlap seen from each centre [rad].
+    """
 
     pair: GearPair
     tooth: tuple[np.ndarray, np.ndarray]        # tooth-0 outlines, gear frames
@@ -66,14 +90,47 @@ class MeshTemplates:
     lens_half_angle: tuple[float, float]        # half-angle of the tip-circle overlap [rad]
 
     def gear2_angle(self, theta1):
-        """Rotation of gear 2 [rad] (tooth 0 centred at pi + this, about O2)."""
+        r"""Return the rotation of gear 2 at a driving-gear angle.
+
+        :math:`\theta_2 = -(z_1/z_2)(\theta_1 + \psi_{w1}) - \psi_{w2}` (conjugate action at the
+        pitch point; tooth 0 of gear 2 is centred at :math:`\pi + \theta_2` about :math:`O_2`).
+
+        Parameters
+        ----------
+        theta1 : float
+            Driving-gear angle [rad].
+
+        Returns
+        -------
+        float
+            :math:`\theta_2` [rad].
+        """
         z1, z2 = self.pair.teeth
         return -(z1 / z2) * (theta1 + self.psi_w[0]) - self.psi_w[1]
 
 
 def build_templates(pair: GearPair, flank_points: int = 120, fillet_points: int = 40,
                     window_pitches: float = 1.6) -> MeshTemplates:
-    """Precompute tooth outlines, the teeth kept near the mesh and the sealing radius."""
+    r"""Precompute tooth outlines, the teeth kept near the mesh and the sealing radius.
+
+    The sealing radius is three times the largest chord sag of the polygonal involute,
+    :math:`(r_b u_a \Delta u)^2 / (8 r_b u)` with the involute curvature radius :math:`r_b u`
+    (Litvin & Fuentes ch. 10), plus 1 nm at most.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    flank_points, fillet_points : int
+        Points per involute flank and per fillet [-].
+    window_pitches : float
+        Angular pitches kept on each side of the tip-circle overlap [-].
+
+    Returns
+    -------
+    MeshTemplates
+        The frame-independent data.
+    """
     z1, z2 = pair.teeth
     a = pair.center_distance
     ra1, ra2 = pair.tip_radius
@@ -124,8 +181,23 @@ def build_templates(pair: GearPair, flank_points: int = 120, fillet_points: int 
 
 
 def contact_points(tpl: MeshTemplates, theta1: float) -> np.ndarray:
-    """Contact points [m] on the path of contact at ``theta1`` (loaded flanks; also the coast
-    flanks when the pair has zero backlash), shape (n, 2)."""
+    """Return the contact points on the path of contact at a driving-gear angle.
+
+    Contacts are a base pitch apart on the line of action and lie on the path of contact,
+    between its ends A and D (loaded flanks; also the coast flanks when the pair has zero backlash).
+
+    Parameters
+    ----------
+    tpl : MeshTemplates
+        The frame-independent data of the pair (:func:`build_templates`).
+    theta1 : float
+        Driving-gear angle [rad].
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        Contact points [m], pump frame (O1 at the origin, O2 on +x).
+    """
     pair = tpl.pair
     poc = pair.path_of_contact
     p = pair.base_pitch
@@ -162,7 +234,19 @@ def _body(tpl: MeshTemplates, gear: int, rotation: float, centre) -> Polygon:
 
 @dataclass(frozen=True)
 class FrameRegions:
-    """Planar regions of one frame (for plotting and analysis)."""
+    """Planar regions of one frame (for plotting and analysis).
+
+    Attributes
+    ----------
+    fluid : shapely geometry
+        Fluid region :math:`F` near the mesh [m].
+    body1, body2 : Polygon
+        Solid outlines of the teeth of each gear near the mesh [m].
+    contacts : ndarray, shape (n, 2)
+        Contact points [m].
+    rotation1, rotation2 : float
+        Rotations of tooth 0 of gear 1 (about O1) and of gear 2 (about O2) [rad].
+    """
 
     fluid: object
     body1: Polygon
@@ -173,7 +257,22 @@ class FrameRegions:
 
 
 def frame_regions(tpl: MeshTemplates, theta1: float) -> FrameRegions:
-    """Build the fluid region at driving-gear angle ``theta1`` [rad]."""
+    r"""Build the fluid region at a driving-gear angle.
+
+    :math:`F = (S_1 \cup S_2) \setminus (B_1 \cup B_2 \cup \text{seals})` (module docstring).
+
+    Parameters
+    ----------
+    tpl : MeshTemplates
+        The frame-independent data of the pair (:func:`build_templates`).
+    theta1 : float
+        Driving-gear angle [rad].
+
+    Returns
+    -------
+    FrameRegions
+        Fluid, solid bodies [m] and contact points [m] of the frame.
+    """
     pair = tpl.pair
     a = pair.center_distance
     z1, z2 = pair.teeth
@@ -196,6 +295,20 @@ def space_pieces(tpl: MeshTemplates, regions: FrameRegions):
     """Areas [m^2] of the tooth spaces near the mesh, keyed by space index.
 
     Gear-1 space k lies between teeth k and k+1; gear-2 space j between teeth j and j+1.
+    The spaces are cut at the common chord of the tip circles, so the areas of both gears add
+    up to the fluid area.
+
+    Parameters
+    ----------
+    tpl : MeshTemplates
+        The frame-independent data of the pair (:func:`build_templates`).
+    regions : FrameRegions
+        The frame's regions (:func:`frame_regions`).
+
+    Returns
+    -------
+    tuple of dict
+        ``({k: area}, {j: area})`` for gear 1 and gear 2 [m^2] (transverse section).
     """
     pair = tpl.pair
     a = pair.center_distance
@@ -235,7 +348,17 @@ def _wrap(angle):
 
 @dataclass(frozen=True)
 class FluidComponents:
-    """Classification of the fluid components of a frame."""
+    """Classification of the fluid components of a frame.
+
+    Attributes
+    ----------
+    outlet_area, inlet_area : float
+        Area of the components open to the outlet side (y < 0) and the inlet side [m^2].
+    trapped_areas : tuple of float
+        Areas of the enclosed (trapped) components [m^2].
+    trapped_centroids : tuple of (float, float)
+        Their centroids [m].
+    """
 
     outlet_area: float                 # open components on the outlet side [m^2]
     inlet_area: float                  # open components on the inlet side [m^2]
@@ -245,7 +368,25 @@ class FluidComponents:
 
 def classify_components(tpl: MeshTemplates, regions: FrameRegions,
                         tolerance: float = 1e-7) -> FluidComponents:
-    """Split the fluid into outlet-open, inlet-open and trapped components."""
+    r"""Split the fluid into outlet-open, inlet-open and trapped components.
+
+    A component is open when its outline reaches a tip circle outside the other gear's tip
+    disc, i.e. the outer boundary of :math:`D_1 \cup D_2`.
+
+    Parameters
+    ----------
+    tpl : MeshTemplates
+        The frame-independent data of the pair (:func:`build_templates`).
+    regions : FrameRegions
+        The frame's regions (:func:`frame_regions`).
+    tolerance : float
+        Distance within which a point lies on a tip circle [m].
+
+    Returns
+    -------
+    FluidComponents
+        Areas [m^2] and centroids [m] of the components.
+    """
     geoms = shapely.get_parts(regions.fluid)
     areas = shapely.area(geoms)
     pair = tpl.pair
@@ -281,14 +422,28 @@ def classify_components(tpl: MeshTemplates, regions: FrameRegions,
 
 
 def flank_gaps(tpl: MeshTemplates, regions: FrameRegions):
-    """Minimum distances between the meshing flanks, per gear-1 tooth space with a gear-2 tooth
-    inside it (thesis Figs 25-26).
+    """Return the minimum distances between the meshing flanks (thesis Figs 25-26).
+
+    One entry per gear-1 tooth space with a gear-2 tooth inside it.
 
     For each such space returns ``(k, j, d_lead, K_or_H_lead, d_trail, K_or_H_trail)``: the
     shortest distance [m] from gear-2 tooth *j* to the upper flank of gear-1 tooth *k* (the
     loaded flank) and to the lower flank of tooth *k+1*, each with its pair of end points
     (on gear 1, on gear 2). The near-zero one is the contact point K, the other the
     minimum-distance point H.
+
+    Parameters
+    ----------
+    tpl : MeshTemplates
+        The frame-independent data of the pair (:func:`build_templates`).
+    regions : FrameRegions
+        The frame's regions (:func:`frame_regions`).
+
+    Returns
+    -------
+    list of tuple
+        ``(k, j, d_lead, points_lead, d_trail, points_trail)``: distances [m] and end points
+        (ndarray, shape (2, 2), [m]).
     """
     pair = tpl.pair
     a = pair.center_distance
