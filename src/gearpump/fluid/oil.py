@@ -1,20 +1,20 @@
-"""Oil properties against pressure and temperature (pure SI functions) and parameter sets.
+r"""Oil properties against pressure and temperature (pure SI functions) and parameter sets.
 
 - Density and bulk modulus: Tait equation (Dymond & Malhotra, Int. J. Thermophys. 9 (1988)
   941) with the universal :math:`C = 0.0894`, and linear thermal expansion at ambient:
 
-  .. math:: \\frac{\\rho_0(T)}{\\rho(p, T)} = 1 - C\\ln\\frac{B(T) + p}{B(T) + p_0},\\qquad
-            \\rho_0(T) = \\frac{\\rho_{15}}{1 + \\alpha_T (T - T_{15})},\\qquad
-            B(T) = B_{15} e^{-\\beta_B (T - T_{15})}
+  .. math:: \frac{\rho_0(T)}{\rho(p, T)} = 1 - C\ln\frac{B(T) + p}{B(T) + p_0},\qquad
+            \rho_0(T) = \frac{\rho_{15}}{1 + \alpha_T (T - T_{15})},\qquad
+            B(T) = B_{15} e^{-\beta_B (T - T_{15})}
 
   so the isothermal tangent bulk modulus is
-  :math:`K = -V\\,\\partial p/\\partial V = (B + p)\\,[1 - C\\ln((B+p)/(B+p_0))]/C`.
+  :math:`K = -V\,\partial p/\partial V = (B + p)\,[1 - C\ln((B+p)/(B+p_0))]/C`.
 - Kinematic viscosity against temperature: Walther / ASTM D341,
-  :math:`\\log_{10}\\log_{10}(\\nu_{cSt} + 0.7) = A - B\\log_{10} T_K`, fitted through the
+  :math:`\log_{10}\log_{10}(\nu_{cSt} + 0.7) = A - B\log_{10} T_K`, fitted through the
   40 and 100 degC grade values.
-- Pressure: Barus :math:`\\mu = \\mu_0 e^{\\alpha p}` or Roelands
-  :math:`\\mu = \\mu_0 \\exp\\{(\\ln\\mu_0 + 9.67)[(1 + p/p_r)^Z - 1]\\}` with
-  :math:`p_r = 1.96\\times10^8` Pa (Roelands 1966; Hamrock, *Fundamentals of Fluid Film
+- Pressure: Barus :math:`\mu = \mu_0 e^{\alpha p}` or Roelands
+  :math:`\mu = \mu_0 \exp\{(\ln\mu_0 + 9.67)[(1 + p/p_r)^Z - 1]\}` with
+  :math:`p_r = 1.96\times10^8` Pa (Roelands 1966; Hamrock, *Fundamentals of Fluid Film
   Lubrication*, 2004, ch. 4).
 
 Pressures are absolute [Pa], temperatures [K]. Below the vapour pressure the liquid
@@ -35,7 +35,31 @@ ROELANDS_PR = 1.96e8  # [Pa]
 
 @dataclass(frozen=True)
 class OilParameters:
-    """One oil: grade data and the coefficients of the property laws."""
+    r"""One oil: grade data and the coefficients of the property laws.
+
+    Attributes
+    ----------
+    name : str
+        Description of the oil.
+    density_15c : float
+        Density at 15 degC and 1 atm :math:`\rho_{15}` [kg/m^3].
+    thermal_expansion : float
+        Volumetric thermal expansion coefficient :math:`\alpha_T` [1/K].
+    viscosity_40c, viscosity_100c : float
+        Kinematic viscosities at 40 and 100 degC, 1 atm [m^2/s].
+    tait_b_15c : float
+        Tait parameter :math:`B_{15}` at 15 degC [Pa].
+    tait_b_temperature : float
+        Temperature coefficient :math:`\beta_B` of :math:`B` [1/K].
+    pressure_viscosity : float
+        Barus pressure-viscosity coefficient :math:`\alpha` [1/Pa].
+    roelands_z : float
+        Roelands pressure-viscosity index :math:`Z` [-].
+    vapour_pressure : float
+        Vapour pressure [Pa], absolute.
+    source : str
+        Where the numbers come from.
+    """
 
     name: str
     density_15c: float            # [kg/m^3]
@@ -50,7 +74,15 @@ class OilParameters:
     source: str
 
     def walther_coefficients(self) -> tuple[float, float]:
-        """(A, B) of ASTM D341 through the two grade points."""
+        r"""Return the Walther (ASTM D341) coefficients through the 40 and 100 degC grade points.
+
+        :math:`\log_{10}\log_{10}(\nu_{cSt} + 0.7) = A - B\log_{10} T_K` (ASTM D341).
+
+        Returns
+        -------
+        tuple of float
+            ``(A, B)`` [-], for :math:`\nu` in cSt and :math:`T` in K.
+        """
         t1, t2 = 313.15, 373.15
         y1 = math.log10(math.log10(self.viscosity_40c * 1e6 + 0.7))
         y2 = math.log10(math.log10(self.viscosity_100c * 1e6 + 0.7))
@@ -63,7 +95,31 @@ def _floor(pressure, oil):
 
 
 def density(oil: OilParameters, pressure, temperature, reference_pressure=101325.0):
-    """Tait density [kg/m^3] at absolute ``pressure`` [Pa] and ``temperature`` [K]."""
+    r"""Tait density of the oil at a pressure and temperature.
+
+    .. math:: \rho = \frac{\rho_0(T)}{1 - C\ln\frac{B(T) + p}{B(T) + p_0}},\qquad
+              \rho_0(T) = \frac{\rho_{15}}{1 + \alpha_T (T - T_{15})},\qquad
+              B(T) = B_{15} e^{-\beta_B (T - T_{15})}
+
+    with :math:`C = 0.0894` (Dymond & Malhotra 1988); pressures below the vapour pressure are
+    raised to it.
+
+    Parameters
+    ----------
+    oil : OilParameters
+        The oil's grade data and law coefficients.
+    pressure : float or array_like
+        Absolute pressure :math:`p` [Pa].
+    temperature : float or array_like
+        Temperature :math:`T` [K].
+    reference_pressure : float
+        Pressure :math:`p_0` of the reference density [Pa], absolute.
+
+    Returns
+    -------
+    float or ndarray
+        Density :math:`\rho` [kg/m^3].
+    """
     p = _floor(pressure, oil)
     t = np.asarray(temperature, dtype=float)
     rho0 = oil.density_15c / (1.0 + oil.thermal_expansion * (t - T15))
@@ -72,7 +128,28 @@ def density(oil: OilParameters, pressure, temperature, reference_pressure=101325
 
 
 def bulk_modulus(oil: OilParameters, pressure, temperature, reference_pressure=101325.0):
-    """Isothermal tangent bulk modulus :math:`\\rho\\,\\partial p/\\partial\\rho` [Pa]."""
+    r"""Isothermal tangent bulk modulus :math:`K = \rho\,\partial p/\partial\rho` of the Tait oil.
+
+    .. math:: K = (B + p)\left[1 - C\ln\frac{B + p}{B + p_0}\right] / C
+
+    the derivative of :func:`density` (Dymond & Malhotra 1988).
+
+    Parameters
+    ----------
+    oil : OilParameters
+        The oil's grade data and law coefficients.
+    pressure : float or array_like
+        Absolute pressure :math:`p` [Pa].
+    temperature : float or array_like
+        Temperature :math:`T` [K].
+    reference_pressure : float
+        Pressure :math:`p_0` of the reference density [Pa], absolute.
+
+    Returns
+    -------
+    float or ndarray
+        :math:`K` [Pa].
+    """
     p = _floor(pressure, oil)
     t = np.asarray(temperature, dtype=float)
     b = oil.tait_b_15c * np.exp(-oil.tait_b_temperature * (t - T15))
@@ -80,14 +157,54 @@ def bulk_modulus(oil: OilParameters, pressure, temperature, reference_pressure=1
 
 
 def kinematic_viscosity(oil: OilParameters, temperature):
-    """ASTM D341 kinematic viscosity at atmospheric pressure [m^2/s]."""
+    r"""Kinematic viscosity at atmospheric pressure by ASTM D341 (Walther).
+
+    .. math:: \nu_{cSt} = 10^{10^{A - B\log_{10} T}} - 0.7
+
+    with :math:`(A, B)` of :meth:`OilParameters.walther_coefficients`.
+
+    Parameters
+    ----------
+    oil : OilParameters
+        The oil's grade data and law coefficients.
+    temperature : float or array_like
+        Temperature :math:`T` [K].
+
+    Returns
+    -------
+    float or ndarray
+        :math:`\nu` [m^2/s].
+    """
     a, b = oil.walther_coefficients()
     t = np.asarray(temperature, dtype=float)
     return (10.0 ** (10.0 ** (a - b * np.log10(t))) - 0.7) * 1e-6
 
 
 def dynamic_viscosity(oil: OilParameters, pressure, temperature, model: str = "roelands"):
-    """Dynamic viscosity [Pa s]: ASTM D341 at ambient times the Barus or Roelands factor."""
+    r"""Dynamic viscosity: ASTM D341 at ambient pressure times the Barus or Roelands factor.
+
+    .. math:: \mu = \mu_0 e^{\alpha p_g}\ \text{(Barus)},\qquad
+              \mu = \mu_0 \exp\{(\ln\mu_0 + 9.67)[(1 + p_g/p_r)^Z - 1]\}\ \text{(Roelands)}
+
+    with :math:`\mu_0 = \nu(T)\,\rho(1\,atm, T)`, the gauge pressure :math:`p_g \ge 0` and
+    :math:`p_r = 1.96\times10^8` Pa (Roelands 1966; Hamrock 2004 ch. 4).
+
+    Parameters
+    ----------
+    oil : OilParameters
+        The oil's grade data and law coefficients.
+    pressure : float or array_like
+        Absolute pressure [Pa].
+    temperature : float or array_like
+        Temperature [K].
+    model : {"roelands", "barus"}
+        Pressure-viscosity law.
+
+    Returns
+    -------
+    float or ndarray
+        :math:`\mu` [Pa s].
+    """
     p = _floor(pressure, oil)
     mu0 = kinematic_viscosity(oil, temperature) * density(oil, 101325.0, temperature)
     gauge = np.maximum(p - 101325.0, 0.0)

@@ -1,15 +1,15 @@
-"""The oil of a pump file at its operating temperature, as the LP solver uses it.
+r"""The oil of a pump file at its operating temperature, as the LP solver uses it.
 
 ``[oil] model = "constant"``: density, viscosity and bulk modulus are the given values at the
 reference pressure (the inlet pressure); the density follows
-:math:`\\rho = \\rho_r e^{(P - P_r)/K}` (constant bulk modulus) and the viscosity
-:math:`\\mu = \\mu_r e^{\\alpha (P - P_r)}` (Barus).
+:math:`\rho = \rho_r e^{(P - P_r)/K}` (constant bulk modulus) and the viscosity
+:math:`\mu = \mu_r e^{\alpha (P - P_r)}` (Barus).
 
 Named models (:data:`gearpump.fluid.oil.OILS`): Tait density and bulk modulus, ASTM D341
-viscosity at the temperature, Barus pressure factor with the oil's :math:`\\alpha` (in the
+viscosity at the temperature, Barus pressure factor with the oil's :math:`\alpha` (in the
 solver, whose gaps see at most a few hundred bar, Barus and Roelands differ by < 2 %).
 
-Below the floor pressure :math:`P_f = \\max(p_v, 500\\,Pa)` vapour and released gas take up
+Below the floor pressure :math:`P_f = \max(p_v, 500\,Pa)` vapour and released gas take up
 volume: the mixture density falls linearly to zero as the pressure falls from :math:`P_f` to
 0 (gearpump.fluid.density_kernel), so the pressure is positive while the void fraction
 is below one.
@@ -30,7 +30,27 @@ MIN_FLOOR_PRESSURE = 500.0
 
 @dataclass(frozen=True)
 class OilState:
-    """Oil properties at the operating temperature, reference pressure ``reference_pressure``."""
+    r"""Oil properties at the operating temperature and the reference pressure.
+
+    Attributes
+    ----------
+    name : str
+        Description of the oil.
+    density : float
+        Density at the reference pressure [kg/m^3].
+    viscosity : float
+        Dynamic viscosity at the reference pressure [Pa s].
+    bulk_modulus : float
+        Bulk modulus at the reference pressure [Pa].
+    pressure_viscosity : float
+        Barus coefficient :math:`\alpha` [1/Pa].
+    reference_pressure : float
+        Reference pressure (the inlet pressure) [Pa], absolute.
+    floor_pressure : float
+        Floor pressure :math:`P_f = \max(p_v, 500\,Pa)` of the vapour / gas-release model [Pa].
+    law : ndarray, shape (7,)
+        Density-law parameters for the solver (:mod:`gearpump.fluid.density_kernel`).
+    """
 
     name: str
     density: float              # at the reference pressure [kg/m^3]
@@ -43,11 +63,31 @@ class OilState:
 
     @property
     def kinematic_viscosity(self) -> float:
+        r"""Kinematic viscosity :math:`\mu/\rho` at the reference pressure [m^2/s]."""
         return self.viscosity / self.density
 
 
 def oil_state(oil, temperature: float, reference_pressure: float) -> OilState:
-    """Resolve an ``[oil]`` section (:class:`gearpump.config.schema.OilInput`)."""
+    """Resolve an ``[oil]`` section (:class:`gearpump.config.schema.OilInput`) at a temperature.
+
+    The constant model keeps the given values; a named model evaluates :func:`density`,
+    :func:`bulk_modulus` (Tait, Dymond & Malhotra 1988) and :func:`dynamic_viscosity`
+    (ASTM D341, Barus) at the reference pressure (module docstring).
+
+    Parameters
+    ----------
+    oil : OilInput
+        The pump file's ``[oil]`` section (SI).
+    temperature : float
+        Oil temperature [K].
+    reference_pressure : float
+        Reference pressure (the inlet pressure) [Pa], absolute.
+
+    Returns
+    -------
+    OilState
+        Properties at the reference pressure and the solver's density-law parameters.
+    """
     floor = max(oil.vapour_pressure, MIN_FLOOR_PRESSURE)
     k_cav = floor
     if oil.model == "constant":
