@@ -1,0 +1,1 @@
+"""Journal bearings: the finite-difference Reynolds reference, the fast corrected model, mobility."""

@@ -1,22 +1,22 @@
-"""Journal velocity under a given load: the film with its squeeze terms, inertia neglected.
+r"""Journal velocity under a given load: the film with its squeeze terms, inertia neglected.
 
 A journal of negligible inertia moves so that its film force balances the applied load at
-every instant, :math:`\\mathbf F_{film}(\\mathbf e, \\dot{\\mathbf e}) + \\mathbf W = \\mathbf 0`
+every instant, :math:`\mathbf F_{film}(\mathbf e, \dot{\mathbf e}) + \mathbf W = \mathbf 0`
 (the mobility idea of Booker 1965, *J. Basic Eng.* 87, 537; Frêne et al., *Hydrodynamic
 Lubrication*, 1997, ch. 8). With the fast corrected model and its squeeze terms
 (:func:`gearpump.bearings.analytic.corrected_squeeze`), in the frame of the line of centres
-(:math:`\\hat{\\mathbf e}` along the offset, :math:`\\hat{\\mathbf t}` turned +90 deg in the
-sense of rotation) and :math:`S = \\mu\\omega R^3L/C^2`:
+(:math:`\hat{\mathbf e}` along the offset, :math:`\hat{\mathbf t}` turned +90 deg in the
+sense of rotation) and :math:`S = \mu\omega R^3L/C^2`:
 
 .. math::
-    F_r/S = \\bar F_r - 2\\frac{\\bar F_r}{\\varepsilon}\\frac{\\dot e_t}{C\\omega}
-            + a_r\\frac{\\dot e_r}{C\\omega},\\qquad
-    F_t/S = \\bar F_t - 2\\frac{\\bar F_t}{\\varepsilon}\\frac{\\dot e_t}{C\\omega}
-            + a_t\\frac{\\dot e_r}{C\\omega}
+    F_r/S = \bar F_r - 2\frac{\bar F_r}{\varepsilon}\frac{\dot e_t}{C\omega}
+            + a_r\frac{\dot e_r}{C\omega},\qquad
+    F_t/S = \bar F_t - 2\frac{\bar F_t}{\varepsilon}\frac{\dot e_t}{C\omega}
+            + a_t\frac{\dot e_r}{C\omega}
 
-(:math:`\\dot e_r = C\\dot\\varepsilon`, :math:`\\dot e_t = C\\varepsilon\\dot\\varphi`). This is
-linear in the velocity: a 2 x 2 solve per instant. :math:`\\bar F/\\varepsilon` stays finite as
-:math:`\\varepsilon\\to 0`, where the matrix becomes the isotropic squeeze of a centred journal,
+(:math:`\dot e_r = C\dot\varepsilon`, :math:`\dot e_t = C\varepsilon\dot\varphi`). This is
+linear in the velocity: a 2 x 2 solve per instant. :math:`\bar F/\varepsilon` stays finite as
+:math:`\varepsilon\to 0`, where the matrix becomes the isotropic squeeze of a centred journal,
 so the velocity is smooth through the centre. With the load held still the velocity vanishes
 at the static equilibrium of :func:`gearpump.bearings.analytic.corrected_force`.
 """
@@ -32,10 +32,33 @@ _CENTRED = 1e-9
 
 
 def journal_velocity(position, load, speed, sense, diameter, length, clearance, viscosity):
-    """Velocity [m/s] (m, 2) of journals at ``position`` [m] (m, 2) under ``load`` [N] (m, 2)
-    applied to each, turning at ``speed`` [rad/s] (m,) in the ``sense`` (m,) +1
-    counter-clockwise, -1 clockwise, pump frame. Bushing ``diameter``, ``length``, radial
-    ``clearance`` [m] and oil ``viscosity`` [Pa s]."""
+    r"""Velocity of journals whose film force balances the applied load (inertia neglected).
+
+    Solves the 2 x 2 linear system of the module docstring,
+    :math:`\mathbf F_{film}(\mathbf e, \dot{\mathbf e}) + \mathbf W = \mathbf 0`, for
+    :math:`\dot{\mathbf e}` (mobility, Booker 1965), one journal per row. A clockwise journal
+    is mirrored (y to -y) onto a counter-clockwise one.
+
+    Parameters
+    ----------
+    position : array_like, shape (m, 2)
+        Journal centres relative to the bushing centres [m], pump frame.
+    load : array_like, shape (m, 2)
+        Load applied to each journal [N], pump frame.
+    speed : array_like, shape (m,)
+        Journal speeds [rad/s] (their magnitude is used).
+    sense : array_like, shape (m,)
+        +1 counter-clockwise, -1 clockwise.
+    diameter, length, clearance : float
+        Bushing diameter, length and radial clearance [m].
+    viscosity : float
+        Dynamic viscosity of the oil [Pa s].
+
+    Returns
+    -------
+    ndarray, shape (m, 2)
+        Journal centre velocities [m/s], pump frame.
+    """
     sense = np.asarray(sense, dtype=float)
     mirror = np.stack([np.ones_like(sense), sense], axis=-1)      # clockwise: y -> -y
     pos = np.asarray(position, dtype=float) * mirror

@@ -1,28 +1,28 @@
-"""Finite-difference Reynolds solver for a finite plain journal bearing (the reference).
+r"""Finite-difference Reynolds solver for a finite plain journal bearing (the reference).
 
-Isoviscous, incompressible film, journal rotating at :math:`\\omega`, bearing at rest. In the
-frame of the line of centres (:math:`\\theta = 0` at the largest film, measured in the sense
-of rotation), :math:`h = C(1+\\varepsilon\\cos\\theta)` and with
-:math:`\\bar p = pC^2/(\\mu\\omega R^2)`, :math:`\\zeta = 2z/L \\in [-1, 1]`:
+Isoviscous, incompressible film, journal rotating at :math:`\omega`, bearing at rest. In the
+frame of the line of centres (:math:`\theta = 0` at the largest film, measured in the sense
+of rotation), :math:`h = C(1+\varepsilon\cos\theta)` and with
+:math:`\bar p = pC^2/(\mu\omega R^2)`, :math:`\zeta = 2z/L \in [-1, 1]`:
 
 .. math::
-    \\frac{\\partial}{\\partial\\theta}\\Big(\\bar h^3\\frac{\\partial\\bar p}{\\partial\\theta}\\Big)
-    + \\Big(\\frac{D}{L}\\Big)^2\\frac{\\partial}{\\partial\\zeta}\\Big(\\bar h^3
-      \\frac{\\partial\\bar p}{\\partial\\zeta}\\Big)
-    = -6\\varepsilon\\sin\\theta\\,\\big(1 - 2\\dot\\varphi/\\omega\\big)
-      + 12\\,\\frac{\\dot\\varepsilon}{\\omega}\\cos\\theta
+    \frac{\partial}{\partial\theta}\Big(\bar h^3\frac{\partial\bar p}{\partial\theta}\Big)
+    + \Big(\frac{D}{L}\Big)^2\frac{\partial}{\partial\zeta}\Big(\bar h^3
+      \frac{\partial\bar p}{\partial\zeta}\Big)
+    = -6\varepsilon\sin\theta\,\big(1 - 2\dot\varphi/\omega\big)
+      + 12\,\frac{\dot\varepsilon}{\omega}\cos\theta
 
-(:math:`\\dot\\varepsilon`, :math:`\\dot\\varphi`: rates of the eccentricity ratio and of the
-line of centres). Ends at ambient (:math:`\\bar p = 0`), periodic in :math:`\\theta`, and the
-Reynolds (Swift-Stieber) cavitation condition :math:`\\bar p \\ge 0` imposed by projected
+(:math:`\dot\varepsilon`, :math:`\dot\varphi`: rates of the eccentricity ratio and of the
+line of centres). Ends at ambient (:math:`\bar p = 0`), periodic in :math:`\theta`, and the
+Reynolds (Swift-Stieber) cavitation condition :math:`\bar p \ge 0` imposed by projected
 successive over-relaxation (Christopherson 1941).
 
-Film force on the journal, :math:`\\mathbf F = -\\int p\\,\\mathbf n\\,dA`, in the
-dimensionless form :math:`\\bar F = F C^2/(\\mu\\omega R^3 L)`, as two components:
-``radial`` along the eccentricity vector :math:`\\mathbf e` (negative: pushes the journal
-back to the centre) and ``tangential`` along :math:`\\mathbf t`, :math:`\\mathbf e` turned by
+Film force on the journal, :math:`\mathbf F = -\int p\,\mathbf n\,dA`, in the
+dimensionless form :math:`\bar F = F C^2/(\mu\omega R^3 L)`, as two components:
+``radial`` along the eccentricity vector :math:`\mathbf e` (negative: pushes the journal
+back to the centre) and ``tangential`` along :math:`\mathbf t`, :math:`\mathbf e` turned by
 +90 deg in the sense of rotation. The attitude angle is
-:math:`\\phi = \\operatorname{atan2}(\\bar F_t, -\\bar F_r)`.
+:math:`\phi = \operatorname{atan2}(\bar F_t, -\bar F_r)`.
 """
 
 from __future__ import annotations
@@ -69,12 +69,38 @@ def _psor(p, h3e, h3w, h3n, h3s, rhs, dth, dze, ratio2, tol, max_sweeps, relax, 
 def film_pressure(eccentricity: float, length_over_diameter: float, eps_rate: float = 0.0,
                   phi_rate: float = 0.0, n_theta: int = 96, n_axial: int = 25,
                   tol: float = 1e-9, max_sweeps: int = 200000, supply_at_max_film: bool = False):
-    """Dimensionless film pressure on the grid (theta [rad], zeta [-], pbar (n_theta, n_axial)).
+    r"""Solve the dimensionless Reynolds equation of the module docstring on a grid.
 
-    ``eps_rate`` and ``phi_rate`` are :math:`\\dot\\varepsilon/\\omega` and
-    :math:`\\dot\\varphi/\\omega` [-]. ``supply_at_max_film``: ambient pressure along the
-    line of largest film (an oil supply there, the Raimondi-Boyd convention); otherwise the
-    full 360 deg film with the Reynolds condition (a plain bushing).
+    Projected SOR with the Reynolds cavitation condition :math:`\bar p \ge 0`
+    (Christopherson 1941), ends at ambient, periodic in :math:`\theta`.
+
+    Parameters
+    ----------
+    eccentricity : float
+        Eccentricity ratio :math:`\varepsilon` [-], in [0, 1).
+    length_over_diameter : float
+        :math:`L/D` [-].
+    eps_rate, phi_rate : float
+        :math:`\dot\varepsilon/\omega` and :math:`\dot\varphi/\omega` [-].
+    n_theta, n_axial : int
+        Grid points around and along the bearing [-].
+    tol : float
+        Relative pressure change per sweep that ends the iteration [-].
+    max_sweeps : int
+        SOR sweeps at most [-].
+    supply_at_max_film : bool
+        Ambient pressure along the line of largest film (an oil supply there, the
+        Raimondi-Boyd convention); otherwise the full 360 deg film with the Reynolds condition
+        (a plain bushing).
+
+    Returns
+    -------
+    theta : ndarray, shape (n_theta,)
+        Angle from the largest film [rad].
+    zeta : ndarray, shape (n_axial,)
+        :math:`2z/L` [-].
+    pbar : ndarray, shape (n_theta, n_axial)
+        :math:`\bar p = pC^2/(\mu\omega R^2)` [-].
     """
     eps = float(eccentricity)
     if not 0.0 <= eps < 1.0:
@@ -110,7 +136,30 @@ def film_pressure(eccentricity: float, length_over_diameter: float, eps_rate: fl
 def film_force(eccentricity: float, length_over_diameter: float, eps_rate: float = 0.0,
                phi_rate: float = 0.0, n_theta: int = 96, n_axial: int = 25,
                supply_at_max_film: bool = False) -> tuple[float, float]:
-    """Dimensionless (radial, tangential) film force :math:`\\bar F` on the journal."""
+    r"""Dimensionless film force :math:`\bar F = F C^2/(\mu\omega R^3 L)` on the journal.
+
+    :math:`\mathbf F = -\int p\,\mathbf n\,dA` of :func:`film_pressure` (trapezoid rule in
+    :math:`\zeta`, rectangle rule in :math:`\theta`, periodic).
+
+    Parameters
+    ----------
+    eccentricity : float
+        Eccentricity ratio :math:`\varepsilon` [-], in [0, 1).
+    length_over_diameter : float
+        :math:`L/D` [-].
+    eps_rate, phi_rate : float
+        :math:`\dot\varepsilon/\omega` and :math:`\dot\varphi/\omega` [-].
+    n_theta, n_axial : int
+        Grid points around and along the bearing [-].
+    supply_at_max_film : bool
+        Ambient pressure along the line of largest film (see :func:`film_pressure`).
+
+    Returns
+    -------
+    tuple of float
+        ``(radial, tangential)``: :math:`\bar F\cdot\hat{\mathbf e}` (negative) and
+        :math:`\bar F\cdot\hat{\mathbf t}` [-].
+    """
     theta, zeta, p = film_pressure(eccentricity, length_over_diameter, eps_rate, phi_rate,
                                    n_theta, n_axial, supply_at_max_film=supply_at_max_film)
     dth = theta[1] - theta[0]
