@@ -53,7 +53,10 @@ class JournalBearing:
 
     @property
     def force_scale(self) -> float:
-        r"""Force scale :math:`\mu R^3 L / C^2` [N s]; the film force is :math:`\omega` times it times :math:`\bar F`."""
+        r"""Force scale :math:`\mu R^3 L / C^2` [N s].
+
+        The film force is :math:`\omega` times this times :math:`\bar F`.
+        """
         r, c = self.radius, self.radial_clearance
         return self.viscosity * r ** 3 * self.length / c ** 2
 

@@ -1,4 +1,5 @@
-"""Straightforward reference implementation of the 6-DOF equations with
+"""Straightforward reference implementation of the 6-DOF equations with ``solve_ivp``.
+
 ``scipy.integrate.solve_ivp`` (RK45, Python right-hand side): the code a user would write by
 hand. Used by the benchmark and by the cross-method test; not used for production runs.
 """
@@ -14,8 +15,39 @@ from gearpump.dynamics.parameters import DynamicParameters
 
 def reference_response(setup: OperatingSetup, params: DynamicParameters, n_periods: int,
                        rtol: float = 1e-6, atol: float | None = None):
-    """Integrate ``n_periods`` mesh periods from the setup's initial state and return the
-    last period sampled like the package (q, v, mesh force, delta) and the RHS call count."""
+    r"""Integrate the 6-DOF model over mesh periods and return the last one.
+
+    :math:`M\ddot q + C\dot q + K q + F_m(\delta, \dot\delta)\,\mathbf w = f(t)` (thesis Eqns
+    1-4 with the backlash mesh force of Eqn 2 and its damper), RK45, the force table
+    interpolated linearly.
+
+    Parameters
+    ----------
+    setup : OperatingSetup
+        The operating point (:mod:`gearpump.dynamics.model`): force table, bearing matrices,
+        initial state.
+    params : DynamicParameters
+        SI parameters of the 6-DOF model.
+    n_periods : int
+        Mesh periods to integrate [-].
+    rtol : float
+        Relative tolerance of RK45 [-].
+    atol : float or ndarray, optional
+        Absolute tolerance; 1e-9 m (rad) on positions and 1e-6 m/s on velocities by default.
+
+    Returns
+    -------
+    q : ndarray, shape (n, 6)
+        Displacements over the last period, sampled like the package [m, rad].
+    v : ndarray, shape (n, 6)
+        Velocities [m/s, rad/s].
+    mesh_force : ndarray, shape (n,)
+        :math:`F_m` [N].
+    delta : ndarray, shape (n,)
+        Relative mesh displacement :math:`\delta` [m].
+    calls : int
+        Right-hand-side evaluations [-].
+    """
     m_inv, c, k = setup.minv, setup.c_bear, setup.k_bear
     w = params.mesh_vector
     km, cm, b = params.mesh_stiffness, params.mesh_damping, params.half_backlash
