@@ -1,13 +1,14 @@
-"""Periodic steady state of a linear multi-degree-of-freedom system with one clearance
-(dead-zone) spring-damper element, driven by a periodic force table.
+r"""Periodic steady state of a linear MDOF system with one clearance (dead-zone) element.
+
+The system is driven by a periodic force table; the element is a spring-damper with a gap.
 
 .. math::
-    \\ddot q = M^{-1}\\left[f(t) - C\\dot q - K q - F(\\delta, \\dot\\delta)\\,w\\right],\\quad
-    \\delta = w^T q
+    \ddot q = M^{-1}\left[f(t) - C\dot q - K q - F(\delta, \dot\delta)\,w\right],\quad
+    \delta = w^T q
 
 .. math::
-    F = \\begin{cases} k(\\delta - g) + c\\dot\\delta & \\delta > g \\\\ 0 & |\\delta| \\le g \\\\
-        k(\\delta + g) + c\\dot\\delta & \\delta < -g \\end{cases}
+    F = \begin{cases} k(\delta - g) + c\dot\delta & \delta > g \\ 0 & |\delta| \le g \\
+        k(\delta + g) + c\dot\delta & \delta < -g \end{cases}
 
 Classical fixed-step fourth-order Runge-Kutta, compiled with numba; the force table is
 periodic (``period`` [s]) and linearly interpolated. The integration runs period by period
@@ -87,14 +88,48 @@ def _accel(q, v, f, ab, mw, w, k_el, c_el, gap, out_a):
 @njit(cache=True)
 def simulate_to_periodic(minv, c, k, w, k_el, c_el, gap, table, period, steps_per_period,
                          samples_per_period, q0, v0, max_periods, tol, t0):
-    """Integrate to the periodic steady state.
+    r"""Integrate to the periodic steady state (module docstring: RK4, fixed step).
+
+    Parameters
+    ----------
+    minv : ndarray, shape (n, n)
+        Inverse mass matrix :math:`M^{-1}` [1/kg, or 1/(kg m^2) on rotations].
+    c, k : ndarray, shape (n, n)
+        Damping [N s/m] and stiffness [N/m] matrices (SI of the coordinates).
+    w : ndarray, shape (n,)
+        Element vector of :math:`\delta = w^T q` [-, or m on rotations].
+    k_el, c_el : float
+        Element stiffness [N/m] and damping [N s/m].
+    gap : float
+        Half clearance :math:`g` of the element [m].
+    table : ndarray, shape (n_tab, n)
+        Force over one period [N, N m], sampled uniformly, linearly interpolated.
+    period : float
+        Period of the force table [s].
+    steps_per_period : int
+        RK4 steps per period [-] (a multiple of ``samples_per_period``).
+    samples_per_period : int
+        Output samples per period [-].
+    q0, v0 : ndarray, shape (n,)
+        Initial displacements [m, rad] and velocities [m/s, rad/s].
+    max_periods : int
+        Periods at most [-].
+    tol : float
+        Largest change of the element force between two periods, relative to its range, on
+        two consecutive periods, that counts as periodic [-].
+    t0 : float
+        Start time [s].
 
     Returns
     -------
-    q_out, v_out : (samples, n) state over the last period
-    f_out, d_out : (samples,) element force and deformation over the last period
-    periods : int, number of periods simulated
+    q_out, v_out : ndarray, shape (samples, n)
+        State over the last period [m, rad; m/s, rad/s].
+    f_out, d_out : ndarray, shape (samples,)
+        Element force [N] and deformation :math:`\delta` [m] over the last period.
+    periods : int
+        Periods simulated [-].
     converged : bool
+        Whether the force repeated itself to ``tol``.
     """
     ab = np.hstack((minv @ k, minv @ c))
     mw = minv @ w
@@ -107,8 +142,10 @@ def simulate_to_periodic(minv, c, k, w, k_el, c_el, gap, table, period, steps_pe
 
 
 def _make_runner(accel):
-    """The RK4 period loop compiled around one acceleration kernel (a closure, so that each
-    kernel gets its own optimised and cacheable loop)."""
+    """Compile the RK4 period loop around one acceleration kernel.
+
+    A closure, so that each kernel gets its own optimised and cacheable loop.
+    """
 
     @njit(cache=True, fastmath=True)
     def run(ab, mw, w, k_el, c_el, gap, table_m, period, steps_per_period,
@@ -200,9 +237,36 @@ _run_any = _make_runner(_accel)
 @njit(cache=True, parallel=True)
 def simulate_many(minv, c, k, w, k_el, c_el, gap, table, period, steps_per_period,
                   samples_per_period, q0, v0, max_periods, tol):
-    """:func:`simulate_to_periodic` over a batch of independent systems (leading axis), in
-    parallel threads. ``minv, c, k``: (P, n, n); ``table``: (P, n_tab, n); ``period``,
-    ``steps_per_period``: (P,); ``q0, v0``: (P, n)."""
+    r"""Run :func:`simulate_to_periodic` over a batch of independent systems in parallel threads.
+
+    Parameters
+    ----------
+    minv, c, k : ndarray, shape (P, n, n)
+        Per system, as in :func:`simulate_to_periodic` [SI].
+    w : ndarray, shape (n,)
+        Element vector, shared [-, or m on rotations].
+    k_el, c_el, gap : float
+        Element stiffness [N/m], damping [N s/m] and half clearance [m], shared.
+    table : ndarray, shape (P, n_tab, n)
+        Force tables [N, N m].
+    period : ndarray, shape (P,)
+        Periods [s].
+    steps_per_period : ndarray, shape (P,)
+        RK4 steps per period [-].
+    samples_per_period : int
+        Output samples per period [-], shared.
+    q0, v0 : ndarray, shape (P, n)
+        Initial states [m, rad; m/s, rad/s].
+    max_periods : int
+        Periods at most [-].
+    tol : float
+        Periodicity tolerance [-] (see :func:`simulate_to_periodic`).
+
+    Returns
+    -------
+    tuple
+        The outputs of :func:`simulate_to_periodic` stacked along a leading axis of length P.
+    """
     n_pts = minv.shape[0]
     n = q0.shape[1]
     q_out = np.empty((n_pts, samples_per_period, n))

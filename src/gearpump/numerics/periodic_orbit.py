@@ -1,6 +1,6 @@
-"""Periodic solution of many small independent first-order systems driven over one period.
+r"""Periodic solution of many small independent first-order systems driven over one period.
 
-Each of the ``m`` systems :math:`\\dot x_i = f_i(s, x_i)`, :math:`x_i \\in \\mathbb R^d`, is
+Each of the ``m`` systems :math:`\dot x_i = f_i(s, x_i)`, :math:`x_i \in \mathbb R^d`, is
 integrated over a period of ``n`` frames (the time ``s`` counted in frames) by the classical
 fixed-step fourth-order Runge-Kutta scheme, one step per frame. The periodic start is found
 by Newton shooting on :math:`x(n) - x(0) = 0`; the monodromy Jacobian of every system comes
@@ -17,6 +17,20 @@ import numpy as np
 
 @dataclass(frozen=True)
 class PeriodicOrbit:
+    """Periodic orbit of a batch of systems found by Newton shooting.
+
+    Attributes
+    ----------
+    states : ndarray, shape (n, m, d)
+        States at the frames 0 .. n-1 (units of ``x``).
+    iterations : int
+        Newton steps taken [-].
+    residual : float
+        Largest return error abs(x(n) - x(0)) of the last integration (units of ``x``).
+    converged : bool
+        Whether the residual fell below the tolerance.
+    """
+
     states: np.ndarray       # (n, m, d) at the frames 0 .. n-1
     iterations: int          # Newton steps
     residual: float          # largest |x(n) - x(0)| of the last integration
@@ -24,8 +38,23 @@ class PeriodicOrbit:
 
 
 def integrate_period(rhs, x0, n_frames: int) -> np.ndarray:
-    """States (n + 1, ...) at the frames 0 .. n from ``x0`` (..., m, d); ``rhs(s, x)`` gives
-    :math:`dx/ds` for the frame position ``s`` (a float) and states of the shape of ``x0``."""
+    r"""Integrate over one period by classical RK4, one step per frame.
+
+    Parameters
+    ----------
+    rhs : callable
+        ``rhs(s, x)`` gives :math:`dx/ds` [units of x per frame] for the frame position ``s``
+        (a float) and states of the shape of ``x0``.
+    x0 : ndarray, shape (..., m, d)
+        Initial states.
+    n_frames : int
+        Frames per period :math:`n` [-].
+
+    Returns
+    -------
+    ndarray, shape (n + 1, ..., m, d)
+        States at the frames 0 .. n; NaN from the first non-finite state on.
+    """
     out = np.empty((n_frames + 1,) + np.shape(x0))
     x = np.asarray(x0, dtype=float)
     out[0] = x
@@ -44,9 +73,32 @@ def integrate_period(rhs, x0, n_frames: int) -> np.ndarray:
 
 def periodic_orbit(rhs, x0, n_frames: int, perturbation: float, tol: float,
                    max_iterations: int = 12) -> PeriodicOrbit:
-    """Periodic orbit of the systems from the guess ``x0`` (m, d), by Newton shooting with
-    finite-difference monodromy (steps of ``perturbation``) until the largest return error
-    :math:`|x(n) - x(0)|` is below ``tol`` (same units as x)."""
+    r"""Find the periodic orbit of each system by Newton shooting.
+
+    Newton on :math:`r(x_0) = x(n) - x_0 = 0`, :math:`(\Phi - I)\,\Delta x_0 = -r` with the
+    monodromy :math:`\Phi = \partial x(n)/\partial x_0` by forward differences (steps of
+    ``perturbation``), all systems and perturbed copies in one batch.
+
+    Parameters
+    ----------
+    rhs : callable
+        ``rhs(s, x)``, as in :func:`integrate_period`.
+    x0 : ndarray, shape (m, d)
+        Initial guess (units of x).
+    n_frames : int
+        Frames per period [-].
+    perturbation : float
+        Finite-difference step of the monodromy (units of x).
+    tol : float
+        Largest return error abs(x(n) - x(0)) accepted (units of x).
+    max_iterations : int
+        Newton steps at most [-].
+
+    Returns
+    -------
+    PeriodicOrbit
+        The states over the period, the Newton steps, the residual and the convergence flag.
+    """
     x0 = np.array(x0, dtype=float)
     m, d = x0.shape
     eye = np.eye(d)
