@@ -18,8 +18,28 @@ def _circle(ax, centre, radius, **kw):
 
 
 def plot_gear_pair(pair: GearPair, theta1: float = 0.0, bore_clearance=(0.0, 0.0), ax=None):
-    """Both gears at driving-gear angle ``theta1`` [rad], circles, line of action T1-T2 with
-    A, B, P, C, D and the current contact points. Lengths are drawn in mm."""
+    """Draw both gears in the pump frame with the line of action and the contact points.
+
+    Circles (base, operating pitch, casing bore), the line of action T1-T2 with A, B, P, C, D and the
+    current contact points. Lengths are drawn in mm.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    theta1 : float
+        Driving-gear angle [rad].
+    bore_clearance : tuple of float
+        Radial tip clearances of the two bores [m]; the bores are drawn at tip radius plus
+        clearance.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+    """
     if ax is None:
         fig, ax = new_figure(figsize=(9, 6))
     else:
@@ -58,7 +78,22 @@ def plot_gear_pair(pair: GearPair, theta1: float = 0.0, bore_clearance=(0.0, 0.0
 
 
 def plot_mesh_zoom(pair: GearPair, theta1: float = 0.0, ax=None):
-    """Close-up of the mesh: fluid region, contact points and the trapped pocket."""
+    """Draw a close-up of the mesh: fluid region, contact points and the trapped pocket.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (lengths [m], angles [rad]).
+    theta1 : float
+        Driving-gear angle [rad].
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+    """
     import shapely
 
     from gearpump.kinematics.mesh_frame import frame_regions
