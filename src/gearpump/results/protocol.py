@@ -32,7 +32,18 @@ CLASS_ATTR = "gearpump_result"
 
 
 def plain(obj):
-    """``obj`` with numpy scalars and arrays turned into Python numbers and lists."""
+    """Return ``obj`` with numpy scalars and arrays turned into Python numbers and lists.
+
+    Parameters
+    ----------
+    obj : object
+        A dict, list, tuple, numpy array or scalar, or anything else (returned as it is).
+
+    Returns
+    -------
+    object
+        The JSON-ready copy (dict keys become strings).
+    """
     if isinstance(obj, dict):
         return {str(k): plain(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -53,6 +64,18 @@ def same_summary(a: dict, b: dict, rel: float = 0.0) -> bool:
 
     NaN equals NaN and None (the CLI prints a missing quantity, NaN, as null); with
     ``rel`` > 0, numbers within that relative difference count as equal.
+
+    Parameters
+    ----------
+    a, b : dict
+        Summaries (:meth:`Result.summary`, or a ``--json`` document).
+    rel : float
+        Relative tolerance on numbers [-]; 0 asks for equality.
+
+    Returns
+    -------
+    bool
+        Whether the two have the same keys and equal values.
     """
     def same(x, y) -> bool:
         if x is None or y is None:       # the CLI prints a NaN as null
@@ -74,7 +97,9 @@ class Result:
     """Base of every result.
 
     Subclasses implement ``_summary``, ``_dataset`` and ``_draw`` (one panel on a given axes)
-    and may override ``_figure`` (the full figure).
+    and may override ``_figure`` (the full figure). Every quantity is SI, its unit named in
+    the summary's key (``_m``, ``_pa``, ``_m3_s``) and in each dataset variable's ``units``
+    attribute.
     """
 
     _stored_summary: dict | None = None
@@ -82,23 +107,52 @@ class Result:
 
     # --- the protocol --------------------------------------------------------------------
     def summary(self) -> dict:
-        """Return the dict that ``--json`` prints for this result (SI units in the key names)."""
+        """Return the dict that ``--json`` prints for this result (SI units in the key names).
+
+        Returns
+        -------
+        dict
+            JSON-ready summary; a loaded result returns the summary that was saved.
+        """
         if self._stored_summary is not None:
             return copy.deepcopy(self._stored_summary)
         return self._summary()
 
     def to_dict(self) -> dict:
-        """Alias of :meth:`summary` (the name of issues 2-5)."""
+        """Alias of :meth:`summary` (the name of issues 2-5).
+
+        Returns
+        -------
+        dict
+            The summary.
+        """
         return self.summary()
 
     def to_xarray(self) -> xr.Dataset:
-        """Return the result's data as an xarray Dataset (units in each variable's ``attrs``)."""
+        """Return the result's data as an xarray Dataset (units in each variable's ``attrs``).
+
+        Returns
+        -------
+        xarray.Dataset
+            The data, SI.
+        """
         if self._stored_dataset is not None:
             return self._stored_dataset
         return self._dataset()
 
     def save(self, path) -> Path:
-        """Write the result atomically: NetCDF for ``.nc``, JSON for ``.json``; returns ``path``."""
+        """Write the result atomically: NetCDF for ``.nc``, JSON for ``.json``.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target file; its suffix picks the format.
+
+        Returns
+        -------
+        Path
+            ``path``.
+        """
         from gearpump.results.io import write_netcdf_atomic, write_text_atomic
 
         path = Path(path)
@@ -114,7 +168,23 @@ class Result:
 
     @classmethod
     def load(cls, path):
-        """Read a result written by :meth:`save` (or by the command's ``--out``)."""
+        """Read a result written by :meth:`save` (or by the command's ``--out``).
+
+        Parameters
+        ----------
+        path : str or Path
+            A ``.nc`` or ``.json`` file.
+
+        Returns
+        -------
+        Result
+            An instance of the class it is called on, whose summary equals the saved one.
+
+        Raises
+        ------
+        InputError
+            If the file is not a saved gearpump result.
+        """
         path = Path(path)
         if path.suffix.lower() == ".json":
             try:
@@ -142,6 +212,18 @@ class Result:
 
         Without ``ax``, the full figure; with ``ax``, the main panel drawn on it (then
         ``ax.figure`` is returned). Nothing is written; ``fig.savefig`` saves.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw the main panel on.
+        **kw
+            Options of the result's drawing.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
         """
         if ax is None:
             return self._figure(**kw)
@@ -179,7 +261,13 @@ class Result:
 
 
 class DatasetResult(Result):
-    """A result that is its dataset (``self.dataset``); the summary is computed from it."""
+    """A result that is its dataset (``self.dataset``); the summary is computed from it.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The result's data (SI, units in ``attrs``).
+    """
 
     def __init__(self, dataset: xr.Dataset):
         self.dataset = dataset
@@ -192,7 +280,13 @@ class DatasetResult(Result):
         return cls(ds)
 
     def summary(self) -> dict:
-        """Return the dict that ``--json`` prints for this result (SI units in the key names)."""
+        """Return the dict that ``--json`` prints for this result (SI units in the key names).
+
+        Returns
+        -------
+        dict
+            JSON-ready summary computed from the dataset, or the saved one of a loaded result.
+        """
         if self._stored_summary is not None:
             return copy.deepcopy(self._stored_summary)
         return plain(self._summary())
