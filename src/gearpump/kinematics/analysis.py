@@ -32,8 +32,9 @@ def with_minimum_backlash(pair: GearPair, minimum: float | None = None) -> GearP
     r"""Return the same pair with at least ``minimum`` normal backlash, made by thinning the teeth.
 
     The default minimum is :math:`\min(0.2\,\mu m,\; 2\cdot10^{-4} m_n)`. A tight mesh touches
-    on both flanks; real pumps and ideal relief grooves see single-flank contact, so the kinematics of a zero-backlash pair is taken as its limit of vanishing
-    backlash. For the Table 1 pump 0.2 um changes the full tooth space by 3e-5 and the
+    on both flanks; real pumps and ideal relief grooves see single-flank contact, so the
+    kinematics of a zero-backlash pair is taken as its limit of vanishing backlash. For the
+    Table 1 pump 0.2 um changes the full tooth space by 3e-5 and the
     displacement by 4e-7 (relative).
 
     Parameters

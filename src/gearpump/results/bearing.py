@@ -13,7 +13,18 @@ from gearpump.results.protocol import Result
 
 @dataclass(frozen=True)
 class BearingResult(Result):
-    """The steady point of :func:`gearpump.bearings.journal.solve_bearing` with its bearing."""
+    """The steady point of :func:`gearpump.bearings.journal.solve_bearing` with its bearing.
+
+    The dataset holds the stiffness [N/m] and damping [N s/m] matrices in the load frame.
+
+    Parameters
+    ----------
+    bearing : JournalBearing
+        Bushing geometry [m] and oil viscosity [Pa s].
+    point : gearpump.bearings.journal.BearingResult
+        Eccentricity ratio [-], attitude angle [rad], minimum film [m], Sommerfeld number [-],
+        stiffness [N/m] and damping [N s/m].
+    """
 
     bearing: object      # gearpump.bearings.journal.JournalBearing
     point: object        # gearpump.bearings.journal.BearingResult

@@ -14,7 +14,22 @@ SPEED_CONVENTION = "c = a1 * (omega / 1 rad/s)^(-a2) + a3, T_d = c r_b^2 omega"
 
 @dataclass(frozen=True)
 class DragFitResult(Result):
-    """Drag coefficients from tests (``speed`` [rad/s], ``coefficient`` [N s/m]) and their fit."""
+    r"""Drag coefficients from tests and their fit :math:`c = a_1\omega^{-a_2} + a_3` (thesis Eqns 16-18).
+
+    Parameters
+    ----------
+    pump_name : str
+        Name of the pump.
+    speed : ndarray
+        Driving-gear speeds of the tests :math:`\omega` [rad/s].
+    coefficient : ndarray
+        Drag coefficients from the tests by thesis Eqn 17, :math:`c` [N s/m].
+    fit : DragFit
+        The fitted :math:`a_1` [N s/m], :math:`a_2` [-], :math:`a_3` [N s/m]
+        (:mod:`gearpump.loads.drag`).
+    source : str
+        Where the theoretical flow came from.
+    """
 
     pump_name: str
     speed: np.ndarray

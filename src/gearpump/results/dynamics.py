@@ -20,7 +20,36 @@ DOF_LABELS = ("x1", "y1", "theta1", "x2", "y2", "theta2")
 
 @dataclass(frozen=True)
 class ModalResult(Result):
-    """Natural frequencies, mode shapes and mesh participation (``gearpump modal``)."""
+    """Natural frequencies, mode shapes and mesh participation (``gearpump modal``).
+
+    The modes of the 6-DOF model linearised about drive-side contact (thesis §2.4.1, Eqns
+    4-6, 20-21; :func:`gearpump.dynamics.linear.modal_analysis`) and its Campbell diagram.
+
+    Parameters
+    ----------
+    pump_name : str
+        Name of the pump.
+    frequencies : ndarray, shape (6,)
+        Natural frequencies [Hz], ascending.
+    shapes : ndarray, shape (6, 6)
+        Mode shapes, one per column [m, m, rad, m, m, rad], largest arc-length component 1.
+    participation : ndarray, shape (6,)
+        Share of mesh strain energy per mode [-].
+    load_angles : tuple of float
+        Static bearing-load angles [rad].
+    speed : float
+        Driving-gear speed of the analysis [rad/s].
+    teeth : tuple of int
+        Numbers of teeth [-].
+    campbell_speeds_rpm : ndarray
+        Speeds of the Campbell diagram [rpm].
+    campbell_frequencies : ndarray, shape (n_speeds, 6)
+        Natural frequencies at those speeds [Hz].
+    base_radii : tuple of float
+        Base radii [m], to draw rotations as arc lengths.
+    flags : dict, optional
+        ``{"complex": bool, "non_positive": bool}`` about the eigenvalues.
+    """
 
     pump_name: str
     frequencies: np.ndarray      # [Hz], ascending
@@ -48,7 +77,18 @@ class ModalResult(Result):
         }
 
     def save_json(self, path) -> Path:
-        """Write the summary alone as JSON (the demo's ``ch2_modal.json``)."""
+        """Write the summary alone as JSON (the demo's ``ch2_modal.json``).
+
+        Parameters
+        ----------
+        path : str or Path
+            Target file.
+
+        Returns
+        -------
+        Path
+            ``path``.
+        """
         return write_text_atomic(path, json.dumps(self.summary(), indent=2) + "\n")
 
     def _dataset(self) -> xr.Dataset:
@@ -90,7 +130,13 @@ class ModalResult(Result):
         self.plot_campbell(ax=ax, **kw)
 
     def plot_modes(self):
-        """Mode shapes of both gears (x normal to, y along the line of action)."""
+        """Draw the mode shapes of both gears (x normal to, y along the line of action).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            One panel per mode.
+        """
         from gearpump.plotting import new_figure
 
         fig, axes = new_figure(2, 3, figsize=(12, 7))
@@ -116,7 +162,20 @@ class ModalResult(Result):
         return fig
 
     def plot_campbell(self, harmonics=5, ax=None):
-        """Campbell diagram: mesh harmonics 1..``harmonics`` against the natural frequencies."""
+        """Draw the Campbell diagram: mesh harmonics 1..``harmonics`` against the natural frequencies.
+
+        Parameters
+        ----------
+        harmonics : int
+            Mesh-frequency harmonics drawn, :math:`h z_1 n / 60` [Hz] for :math:`h = 1..H`.
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on; a new figure when omitted.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on.
+        """
         from gearpump.plotting import figure_for
 
         fig, ax = figure_for(ax, figsize=(8, 5.5))
@@ -144,7 +203,18 @@ class ModalResult(Result):
 
 
 class SweepResult(DatasetResult):
-    """Forced response over speed x outlet pressure (xarray Dataset, units in attrs)."""
+    """Forced response over speed x outlet pressure (xarray Dataset, units in attrs).
+
+    Variables on the (``outlet_pressure`` [Pa], ``speed`` [rpm]) grid: ``mesh_force_rms``
+    (true RMS of harmonics 1-5, thesis Eqn 22 with the root) and ``mesh_force_mean`` [N],
+    the dynamic transmission error RMS [m], bearing-force RMS and mean [N], the contact-loss
+    and back-contact fractions [-], the convergence flag [-], natural frequencies [Hz].
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The result's data (SI except the speed, in rpm; units in ``attrs``).
+    """
 
     def __init__(self, dataset: xr.Dataset):
         self.dataset = dataset
@@ -170,7 +240,22 @@ class SweepResult(DatasetResult):
         }
 
     def crossings(self, harmonics=5, pressure_index=0):
-        """Speeds [rpm] where harmonic h of the mesh frequency meets natural frequency m."""
+        """Return the speeds where harmonic h of the mesh frequency meets natural frequency m.
+
+        Roots of :math:`h z_1 n/60 - f_m(n)` between grid speeds, by linear interpolation.
+
+        Parameters
+        ----------
+        harmonics : int
+            Mesh-frequency harmonics considered [-].
+        pressure_index : int
+            Index of the outlet pressure whose natural frequencies are used.
+
+        Returns
+        -------
+        list of tuple
+            ``(h, m, speed_rpm)`` for every crossing [-, -, rpm].
+        """
         ds = self.dataset
         n = ds["speed"].values
         z1 = ds.attrs["teeth"][0]
@@ -205,7 +290,13 @@ class SweepResult(DatasetResult):
         ax.grid(True, alpha=0.3)
 
     def figures(self) -> list:
-        """Figures like thesis Figs 9/13 (mesh force) and 10/14 (bearing forces)."""
+        """Draw figures like thesis Figs 9/13 (mesh force) and 10/14 (bearing forces).
+
+        Returns
+        -------
+        list of matplotlib.figure.Figure
+            Mesh-force and bearing-force RMS against speed, one line per outlet pressure.
+        """
         from gearpump.plotting import new_figure
 
         ds = self.dataset
@@ -232,8 +323,22 @@ class SweepResult(DatasetResult):
 
 
 def plot_trap_comparison(sweeps: dict, pressure_index: int = 0):
-    """Mesh-force and LOA bearing-force RMS against speed for several trapped-pressure cases
-    (thesis Figs 13-14); ``sweeps`` maps a case name to a :class:`SweepResult`."""
+    """Draw mesh-force and LOA bearing-force RMS against speed for several trapped-pressure cases.
+
+    Like thesis Figs 13-14.
+
+    Parameters
+    ----------
+    sweeps : dict of SweepResult
+        Case name -> sweep.
+    pressure_index : int
+        Index of the outlet pressure drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels: mesh force [N], bearing force of gear 1 and of gear 2 [N].
+    """
     from gearpump.plotting import new_figure
 
     fig, axes = new_figure(1, 3, figsize=(13, 4.2))

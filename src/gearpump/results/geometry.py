@@ -28,7 +28,19 @@ REQUIRED_JSON_KEYS = (
 
 @dataclass(frozen=True)
 class GeometryResult(Result):
-    """Gear pair, kinematics and warnings of one pump (``gearpump geometry``)."""
+    """Gear pair, kinematics and warnings of one pump (``gearpump geometry``).
+
+    Parameters
+    ----------
+    pump : PumpInput
+        The validated pump (SI).
+    pair : GearPair
+        The gear pair built from it (lengths [m], angles [rad]).
+    kinematics : KinematicsResult
+        Volumes [m^3], flows [m^3/s] and trapped volume [m^3] over a revolution.
+    warnings : tuple of str
+        Geometry warnings (undercut, pointed teeth, contact ratio).
+    """
 
     pump: object
     pair: object
@@ -45,6 +57,7 @@ class GeometryResult(Result):
         return out
 
     def to_json(self) -> str:
+        """Return the summary as indented JSON text."""
         return json.dumps(self.summary(), indent=2)
 
     def _dataset(self) -> xr.Dataset:
@@ -59,16 +72,30 @@ class GeometryResult(Result):
         return ds
 
     def save_json(self, path) -> Path:
+        """Write the summary as JSON to ``path`` atomically and return ``path``."""
         return write_text_atomic(path, self.to_json() + "\n")
 
     @staticmethod
     def load_dataset(path) -> xr.Dataset:
+        """Read a saved NetCDF dataset into memory (units in each variable's ``attrs``)."""
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             return ds.load()
 
     def plot_files(self, path) -> list[Path]:
-        """Write the gear-pair drawing to ``path`` and the kinematics figure beside it
-        (``<stem>_kinematics<suffix>``). Returns both paths."""
+        """Write the gear-pair drawing to ``path`` and the kinematics figure beside it.
+
+        The second file is ``<stem>_kinematics<suffix>``.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target file; its suffix picks the format.
+
+        Returns
+        -------
+        list of Path
+            The files written.
+        """
         from gearpump.plotting import save_figure
 
         path = Path(path)
@@ -76,8 +103,10 @@ class GeometryResult(Result):
         return [save_figure(self._figure(), path), save_figure(self.kinematics.plot(), second)]
 
     def _draw(self, ax, theta1: float = 0.0, **kw) -> None:
-        """The gear pair at driving-gear angle ``theta1`` [rad] (a loaded result: the
-        kinematic flow, since a file holds no gear outlines)."""
+        """Draw the gear pair at driving-gear angle ``theta1`` [rad].
+
+        A loaded result draws the kinematic flow instead, since a file holds no gear outlines.
+        """
         from gearpump.plotting.gear_pair import plot_gear_pair
 
         if self._stored_dataset is not None:

@@ -37,12 +37,26 @@ _declared_keys: dict[str, str] = {}
 
 
 class OutputError(InputError):
-    """An output file cannot be written (refused target, full disk, no permission)."""
+    """An output file cannot be written (refused target, full disk, no permission).
+
+    An :class:`gearpump.errors.InputError`: the CLI prints ``error: KEY = PATH: RULE`` and
+    exits 2.
+    """
 
 
 def declare_output(key: str, path) -> None:
-    """Remember that ``path`` (and files named after its stem beside it) belongs to the CLI
-    option ``key``, so that a failed write names the option."""
+    """Remember that ``path`` belongs to the CLI option ``key``, so that a failed write names it.
+
+    Files named after its stem beside it (``FILE_conditions.png`` beside ``FILE.png``) belong
+    to the same option.
+
+    Parameters
+    ----------
+    key : str
+        CLI option the path belongs to (``--out``, ``--plot``), named in a refusal.
+    path : str or Path
+        The output path.
+    """
     _declared_keys[os.path.abspath(path)] = key
 
 
@@ -66,9 +80,29 @@ def _reason(exc: OSError) -> str:
 
 
 def resolve_target(key: str, path) -> Path:
-    """The regular file that writing ``path`` replaces: ``path`` itself, or the file a symbolic
-    link points to. Refuses (:class:`OutputError`) anything else, and a target whose folder does
-    not exist or cannot take a new file. Nothing is created or changed."""
+    """Return the regular file that writing ``path`` replaces.
+
+    That is ``path`` itself, or the file a symbolic link points to. Anything else is refused,
+    and so is a target whose folder does not exist or cannot take a new file. Nothing is
+    created or changed.
+
+    Parameters
+    ----------
+    key : str
+        CLI option the path belongs to (``--out``, ``--plot``), named in a refusal.
+    path : str or Path
+        The output path.
+
+    Returns
+    -------
+    Path
+        The file to replace (the link's target for a symbolic link).
+
+    Raises
+    ------
+    OutputError
+        If the target is refused or the write fails (one-line refusal with the OS reason).
+    """
     p = Path(path)
     if not p.name or p.name in (".", ".."):
         _refuse(key, path, "needs a file name")
@@ -106,9 +140,28 @@ def resolve_target(key: str, path) -> Path:
 
 
 def probe_target(key: str, path) -> Path:
-    """:func:`resolve_target`, then create and remove a temporary file in the target's folder:
-    refuses before any computation a folder that takes no new file (``/proc``, a read-only
-    file system, a full disk that cannot even allocate an inode)."""
+    """Resolve the target, then create and remove a temporary file in its folder.
+
+    So a folder that takes no new file (``/proc``, a read-only file system, a full disk that
+    cannot even allocate an inode) is refused before any computation.
+
+    Parameters
+    ----------
+    key : str
+        CLI option the path belongs to (``--out``, ``--plot``), named in a refusal.
+    path : str or Path
+        The output path.
+
+    Returns
+    -------
+    Path
+        The file to replace (:func:`resolve_target`).
+
+    Raises
+    ------
+    OutputError
+        If the target is refused or the write fails (one-line refusal with the OS reason).
+    """
     target = resolve_target(key, path)
     try:
         fd, tmp = tempfile.mkstemp(prefix="." + target.name + ".", suffix=".part",
@@ -121,8 +174,28 @@ def probe_target(key: str, path) -> Path:
 
 
 def write_bytes_atomic(target, data: bytes, key: str | None = None) -> Path:
-    """Replace the file at ``target`` by ``data`` (see the module docstring); returns ``target``
-    as given. A refused target or a failed write raises :class:`OutputError`."""
+    """Replace the file at ``target`` by ``data`` atomically (see the module docstring).
+
+    Parameters
+    ----------
+    target : str or Path
+        The output path.
+    data : bytes
+        The file's new content.
+    key : str, optional
+        CLI option named in a refusal; by default the one declared for the path
+        (:func:`declare_output`), else ``"output file"``.
+
+    Returns
+    -------
+    Path
+        ``target`` as given.
+
+    Raises
+    ------
+    OutputError
+        If the target is refused or the write fails (one-line refusal with the OS reason).
+    """
     path = Path(target)
     key = key or _key_for(path)
     real = resolve_target(key, path)
@@ -136,17 +209,82 @@ def write_bytes_atomic(target, data: bytes, key: str | None = None) -> Path:
 
 
 def write_atomic(target, writer, key: str | None = None) -> Path:
-    """Call ``writer(buffer)`` with an in-memory binary file, then write its bytes atomically to
-    ``target`` (:func:`write_bytes_atomic`). Nothing touches the disk if ``writer`` fails."""
+    """Call ``writer(buffer)`` with an in-memory binary file, then write its bytes atomically.
+
+    Nothing touches the disk if ``writer`` fails.
+
+    Parameters
+    ----------
+    target : str or Path
+        The output path.
+    writer : callable
+        ``writer(buffer)`` writes the content to a binary file object.
+    key : str, optional
+        CLI option named in a refusal; by default the one declared for the path
+        (:func:`declare_output`), else ``"output file"``.
+
+    Returns
+    -------
+    Path
+        ``target`` as given.
+
+    Raises
+    ------
+    OutputError
+        If the target is refused or the write fails (one-line refusal with the OS reason).
+    """
     buffer = io.BytesIO()
     writer(buffer)
     return write_bytes_atomic(target, buffer.getbuffer(), key)
 
 
 def write_text_atomic(target, text: str, key: str | None = None) -> Path:
+    """Write ``text`` as UTF-8 atomically (:func:`write_bytes_atomic`).
+
+    Parameters
+    ----------
+    target : str or Path
+        The output path.
+    text : str
+        The file's new content.
+    key : str, optional
+        CLI option named in a refusal; by default the one declared for the path
+        (:func:`declare_output`), else ``"output file"``.
+
+    Returns
+    -------
+    Path
+        ``target`` as given.
+
+    Raises
+    ------
+    OutputError
+        If the target is refused or the write fails (one-line refusal with the OS reason).
+    """
     return write_bytes_atomic(target, text.encode("utf-8"), key)
 
 
 def write_netcdf_atomic(target, dataset, key: str | None = None) -> Path:
-    """``dataset`` (xarray) as NetCDF-4 (h5netcdf), serialised in memory then written atomically."""
+    """Write an xarray Dataset as NetCDF-4 (h5netcdf), serialised in memory, atomically.
+
+    Parameters
+    ----------
+    target : str or Path
+        The output path.
+    dataset : xarray.Dataset
+        The data.
+    key : str, optional
+        CLI option named in a refusal; by default the one declared for the path
+        (:func:`declare_output`), else ``"output file"``.
+
+    Returns
+    -------
+    Path
+        ``target`` as given.
+
+    Raises
+    ------
+    OutputError
+        If the target is refused or the write fails (one-line refusal with the OS reason).
+    """
     return write_atomic(target, lambda buffer: dataset.to_netcdf(buffer, engine="h5netcdf"), key)

@@ -1,5 +1,7 @@
-"""Result of the kinematic analysis: an xarray Dataset with units in ``attrs``, saved as
-NetCDF, with its own figures."""
+"""Result of the kinematic analysis.
+
+An xarray Dataset with units in ``attrs``, saved as NetCDF, with its own figures.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +12,18 @@ from gearpump.results.protocol import DatasetResult
 
 
 class KinematicsResult(DatasetResult):
-    """Tooth-space volumes, kinematic flow, trapped volume and flank distance vs angle."""
+    """Tooth-space volumes, kinematic flow, trapped volume and flank distance vs angle.
+
+    Made by :func:`gearpump.kinematics.analysis.analyse_kinematics`: variables
+    ``tooth_space_volume_drive``/``_driven`` [m^3], ``tooth_space_dvolume_*`` [m^3/rad],
+    ``kinematic_flow`` (with ``_inlet`` and ``_closed_form``) [m^3/s], ``trapped_volume``
+    [m^3] and ``min_flank_distance`` [m] against the driving-gear angle ``theta`` [rad].
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The result's data (SI, units in each variable's ``attrs``).
+    """
 
     def __init__(self, dataset: xr.Dataset):
         self.dataset = dataset

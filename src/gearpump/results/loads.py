@@ -1,5 +1,7 @@
-"""Pressure loads on both gears over a mesh cycle (thesis §3.4, Figs 27-29): an xarray
-Dataset with units in ``attrs``, saved as NetCDF, plotted."""
+"""Pressure loads on both gears over a mesh cycle (thesis §3.4, Figs 27-29).
+
+An xarray Dataset with units in ``attrs``, saved as NetCDF, plotted.
+"""
 
 from __future__ import annotations
 
@@ -10,13 +12,43 @@ from gearpump.results.protocol import DatasetResult
 
 
 class LoadsResult(DatasetResult):
-    """Pressure force and torque on both gears over a mesh cycle (``gearpump loads``)."""
+    r"""Pressure force and torque on both gears over a mesh cycle (``gearpump loads``).
+
+    Variables ``force`` [N] (per gear, x and y), ``torque`` [N m], ``force_magnitude`` [N],
+    ``force_angle`` [rad], the normalised force :math:`F^* = F/(2 r_a \Delta P b)` (thesis
+    Eqn 68) and torque :math:`T^* = T/(b\Delta P (r_a^2 - r_f^2)/2)` (Eqn 69) [-], and the
+    axial forces [N] and tilting torques [N m] of helical gears, against ``theta`` [rad].
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The result's data (SI, units in each variable's ``attrs``).
+    """
 
     def __init__(self, dataset: xr.Dataset):
         self.dataset = dataset
 
     @classmethod
     def from_loads(cls, loads: dict, sol, pair, pump) -> LoadsResult:
+        """Build the result from the loads of an LP solution.
+
+        Parameters
+        ----------
+        loads : dict
+            Arrays ``force`` [N], ``torque`` [N m], axial forces [N] and tilting torques [N m]
+            over the mesh cycle (:mod:`gearpump.lp.loads`).
+        sol : object
+            The periodic LP solution (its tables give the angle grid [rad] and the pressures [Pa]).
+        pair : GearPair
+            The gear pair (lengths [m]).
+        pump : PumpInput
+            The pump (SI).
+
+        Returns
+        -------
+        LoadsResult
+            The dataset with the normalised loads of thesis Eqns 68-69.
+        """
         n = sol.tables.n_steps
         theta = np.arange(n) * sol.tables.step
         dp = sol.outlet_pressure - sol.inlet_pressure
@@ -105,8 +137,10 @@ class LoadsResult(DatasetResult):
         ax.grid(True, alpha=0.3)
 
     def _figure(self, others=()):
-        """Force magnitude, direction and torque vs angle; ``others`` (other methods'
-        results) dashed and dotted."""
+        """Draw force magnitude, direction and torque against the angle.
+
+        ``others`` (other methods' results) are drawn dashed and dotted.
+        """
         from gearpump.plotting import new_figure
 
         fig, axes = new_figure(3, 1, figsize=(8, 9), sharex=True)

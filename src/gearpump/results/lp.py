@@ -1,5 +1,8 @@
-"""Result of the LP fluid model at one operating point: an xarray Dataset with units in
-``attrs``, saved as NetCDF, with its own figures (thesis Fig. 28 style)."""
+"""Result of the LP fluid model at one operating point.
+
+An xarray Dataset with units in ``attrs``, saved as NetCDF, with its own figures (thesis
+Fig. 28 style).
+"""
 
 from __future__ import annotations
 
@@ -18,9 +21,24 @@ REQUIRED_JSON_KEYS = ("volumetric_efficiency", "mean_outlet_flow_m3_s", "theoret
 class LPResult(DatasetResult):
     """Tooth-space pressures, delivery flow and ripple over the periodic mesh cycle.
 
+    Variables ``cv_pressure`` [Pa] and ``cv_volume`` [m^3] per control volume,
+    ``outlet_pressure`` and ``line_pressure`` [Pa], ``delivery_flow`` and ``pump_flow``
+    [m^3/s] against the driving-gear angle ``theta`` [rad]; the tooth-space pressures over a
+    revolution [Pa]; the ripple harmonics [Pa]. The summary (``attrs``) holds the volumetric
+    efficiency [-], the mean and theoretical flows [m^3/s] and the convergence data.
+
     A result fresh from :func:`gearpump.run_lp` also keeps ``solution`` (the periodic LP
     state) and ``pump`` (its input), which :func:`gearpump.run_loads` needs; a loaded one
     holds only its data.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The result's data (SI, units in each variable's ``attrs``).
+    solution : object, optional
+        The periodic LP solution.
+    pump : PumpInput, optional
+        The pump it was solved for (SI).
     """
 
     def __init__(self, dataset: xr.Dataset, solution=None, pump=None):
@@ -30,6 +48,20 @@ class LPResult(DatasetResult):
 
     @classmethod
     def from_solution(cls, sol, pump) -> LPResult:
+        """Build the result from a periodic LP solution and its pump.
+
+        Parameters
+        ----------
+        sol : object
+            The periodic LP solution (pressures [Pa], flows [m^3/s] on the angle grid [rad]).
+        pump : PumpInput
+            The pump (SI).
+
+        Returns
+        -------
+        LPResult
+            The dataset, with the solution and the pump kept.
+        """
         from gearpump.lp.postprocess import summarise
 
         s = summarise(sol)
@@ -147,7 +179,18 @@ class LPResult(DatasetResult):
         return out
 
     def plot_files(self, path) -> list:
-        """Write :meth:`plot`'s figure to ``path`` (atomic); returns ``[path]``."""
+        """Write :meth:`plot`'s figure to ``path`` atomically.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target file; its suffix picks the format.
+
+        Returns
+        -------
+        list of Path
+            The files written.
+        """
         from gearpump.plotting import save_figure
 
         return [save_figure(self.plot(), path)]
@@ -197,6 +240,19 @@ class LPResult(DatasetResult):
 
 
 def run_summary_lines(result: LPResult) -> list[str]:
+    """Return the lines that ``gearpump lp`` prints for a result.
+
+    Parameters
+    ----------
+    result : LPResult
+        The result (its summary ``attrs``).
+
+    Returns
+    -------
+    list of str
+        Volumetric efficiency [-], flows [L/min], ripple [bar, Hz], CV pressures [bar],
+        convergence and wall time [s].
+    """
     a = result.dataset.attrs
     return [
         f"  volumetric efficiency     {a['volumetric_efficiency']:.5f}",

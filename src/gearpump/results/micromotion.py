@@ -12,7 +12,21 @@ from gearpump.results.lp import LPResult
 
 
 class MicromotionResult(LPResult):
-    """Coupled LP / journal-bearing solution (``gear_centre_offset`` [m] per frame)."""
+    """Coupled LP / journal-bearing solution (``gear_centre_offset`` [m] per frame).
+
+    An :class:`~gearpump.results.lp.LPResult` whose summary adds the bearing eccentricity
+    ratios [-], the minimum film thickness [m] and the tip clearances [m] (thesis §3.3,
+    Eqn 34).
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The result's data (SI, units in each variable's ``attrs``).
+    solution : object, optional
+        The coupled periodic solution.
+    pump : PumpInput, optional
+        The pump (SI).
+    """
 
     def _draw(self, ax, **kw) -> None:
         """Gear-centre orbits over one mesh cycle, in the pump frame [um]."""

@@ -9,13 +9,47 @@ from gearpump.results.protocol import DatasetResult
 
 
 class ValidationResult(DatasetResult):
-    """Predicted against measured volumetric efficiency (``gearpump validate``)."""
+    """Predicted against measured volumetric efficiency (``gearpump validate``).
+
+    One row per test: measured clearances [m], speed [rad/s], pressure rise [Pa], temperature
+    [K], measured and predicted volumetric efficiency and their difference [-].
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The result's data (SI, units in each variable's ``attrs``).
+    """
 
     def __init__(self, dataset: xr.Dataset):
         self.dataset = dataset
 
     @classmethod
     def build(cls, table, measured, predicted, sensitivity, pump, micromotion) -> ValidationResult:
+        """Build the result from the test table and the two efficiencies.
+
+        Parameters
+        ----------
+        table : dict of array_like
+            Test columns ``sample``, ``radial_clearance_1``/``_2`` and ``lateral_clearance`` [m],
+            ``speed`` [rad/s], ``delta_p`` [Pa], ``temperature`` [K].
+        measured : ndarray
+            Measured volumetric efficiency :math:`Q/(D n)` [-].
+        predicted : ndarray
+            LP prediction [-].
+        sensitivity : dict of float
+            Derivative of the predicted efficiency with respect to each clearance [1/m]
+            (kept in ``attrs`` as ``sensitivity_NAME_per_m``).
+        pump : PumpInput
+            The pump (SI).
+        micromotion : bool
+            Whether the prediction coupled the gear micromotion.
+
+        Returns
+        -------
+        ValidationResult
+            The dataset; ``attrs`` hold the mean, RMS and largest error [-] and the
+            correlation [-].
+        """
         err = predicted - measured
         n = len(measured)
 
@@ -82,7 +116,18 @@ class ValidationResult(DatasetResult):
         return fig
 
     def plot_files(self, path) -> list:
-        """Parity plot (FILE) and eta_v against speed for each pressure (FILE_conditions)."""
+        """Write the parity plot (FILE) and eta_v against speed per pressure (FILE_conditions).
+
+        Parameters
+        ----------
+        path : str or Path
+            Target file; its suffix picks the format.
+
+        Returns
+        -------
+        list of Path
+            The files written.
+        """
         from pathlib import Path
 
         from gearpump.plotting import new_figure, save_figure
