@@ -31,7 +31,7 @@ MISSING = _Missing()
 
 
 def _field_at(location: tuple[str | int, ...], root: type[BaseModel]) -> Any:
-    """The pydantic FieldInfo at a location below ``root``, or None."""
+    """Return the pydantic FieldInfo at a location below ``root``, or None."""
     model: type[BaseModel] | None = root
     field = None
     for segment in location:
@@ -55,7 +55,7 @@ def _model_in(annotation: Any) -> type[BaseModel] | None:
 
 
 def _unit_in(metadata: Any) -> str | None:
-    """The unit of the first :func:`_quantity` validator in (nested) Annotated metadata."""
+    """Return the unit of the first :func:`_quantity` validator in (nested) Annotated metadata."""
     for item in metadata:
         unit = getattr(getattr(item, "func", None), "unit", None)
         if unit is not None:
@@ -68,8 +68,23 @@ def _unit_in(metadata: Any) -> str | None:
 
 
 def field_hint(location: tuple[str | int, ...], root: type[BaseModel]) -> str:
-    """What the field at ``location`` holds, e.g. ``'Face width b [m]; > 0; write a length,
-    e.g. "40 mm"'``; empty when the location is not a field."""
+    """Describe the field at ``location`` below the model ``root``.
+
+    For example ``'Face width b [m]; > 0; write a length, e.g. "40 mm"'``.
+
+    Parameters
+    ----------
+    location : tuple of str or int
+        Path of the field (pydantic error location).
+    root : type of BaseModel
+        The model the location starts from.
+
+    Returns
+    -------
+    str
+        The field's description with its unit and how to write it; empty when the location
+        is not a field.
+    """
     field = _field_at(location, root)
     if field is None:
         return ""
@@ -94,7 +109,7 @@ def _dotted(location: Iterable[str | int]) -> str:
 
 
 def _lookup(raw: object, location: Iterable[str | int]) -> object:
-    """The value as written at ``location``, or :data:`MISSING`.
+    """Return the value as written at ``location``, or :data:`MISSING`.
 
     A scalar where a list item is looked up stands for every item (a per-gear value written
     once, e.g. ``radial_clearance = "20 um"``).
@@ -125,8 +140,22 @@ _TYPE_RULES = {
 
 
 def first_input_error(error: ValidationError, raw: Mapping, root: type[BaseModel]) -> InputError:
-    """Turn the first pydantic error of validating ``raw`` as ``root`` into one
-    :class:`InputError` on the dotted key."""
+    """Turn the first pydantic error of validating ``raw`` as ``root`` into one InputError.
+
+    Parameters
+    ----------
+    error : pydantic.ValidationError
+        The validation error.
+    raw : Mapping
+        The data that was validated (to show the value as written).
+    root : type of BaseModel
+        The model it was validated as.
+
+    Returns
+    -------
+    InputError
+        The one-line refusal ``error: KEY = VALUE: RULE`` on the dotted key.
+    """
     detail = error.errors(include_url=False)[0]
     location = tuple(detail["loc"])
     kind = detail["type"]

@@ -65,7 +65,19 @@ def _angle_or_auto(value: object):
 
 
 class TrappedCaseInput(_Section):
-    """Peak trapped overpressure law (table ``[dynamics.trap_cases.NAME]``, thesis Fig. 12)."""
+    """Peak trapped overpressure law (table ``[dynamics.trap_cases.NAME]``, thesis Fig. 12).
+
+    Attributes
+    ----------
+    kind : {"constant", "linear", "constant_then_linear"}
+        Shape of P_trap,max - P_out against speed.
+    overpressure : float
+        Constant part of the peak overpressure [Pa].
+    slope : float
+        Rise of the peak overpressure with speed [Pa s/rad], e.g. "1 bar/krpm".
+    knee_speed : float
+        Speed where a constant_then_linear law starts rising [rad/s].
+    """
 
     kind: Literal["constant", "linear", "constant_then_linear"] = Field(
         description="Shape of P_trap,max - P_out against speed.")
@@ -96,7 +108,60 @@ def _with_default_cases(value: object):
 
 
 class DynamicsInput(_Section):
-    """Chapter 2 dynamic model (section ``[dynamics]``)."""
+    """Chapter 2 dynamic model (section ``[dynamics]``).
+
+    Attributes
+    ----------
+    mesh_stiffness : float, optional
+        Mean mesh stiffness k_m [N/m]; in [0.1, 1e5] N/um; default c_gamma_alpha * b with c_gamma_alpha =
+        20 N/(mm um) (ISO 6336-1 mean value for steel).
+    mesh_damping_ratio : float
+        Mesh damping ratio zeta_m [-]: c_m = 2 zeta_m sqrt(k_m m_e).
+    bearing_stiffness_ratio : float
+        k_xx / k_m [-]; in (0, 100] (thesis §2.4.1 uses 0.1).
+    bearing_stiffness_pattern : tuple of tuple of tuple of float
+        K_b / k_xx in the frame whose x axis is the static load direction, per gear (thesis Eqns 20-21).
+    bearing_damping_pattern : tuple of tuple of tuple of float
+        C_b * omega / k_xx in the load frame, per gear (thesis Eqns 23-24).
+    bearing_load_angle : object
+        "auto" (static load direction) or [a1, a2] [rad] from the x axis.
+    shaft_torsional_stiffness : float, optional
+        Input-shaft torsional stiffness k_s [N m/rad]; in [1, 1e9].
+    shaft_diameter : float, optional
+        Input-shaft diameter [m]; in [1, 1000] mm (k_s = G pi d^4 / (32 L)).
+    shaft_length : float
+        Input-shaft length L [m]; in [1 mm, 10 m] (thesis Table 1: 50 mm).
+    shear_modulus : float
+        Shear modulus of the shaft G [Pa]; in [1, 1000] GPa (steel 79.3).
+    shaft_damping_ratio : float
+        Damping ratio of the shaft on gear 1 [-].
+    masses : tuple of float, optional
+        Gear masses [kg]; each in [1e-4, 1e4]; default from the geometry and density.
+    inertias : tuple of float, optional
+        Polar moments of inertia [kg m^2]; each in [1e-10, 1e3]; default from the geometry.
+    density : float
+        Gear material density [kg/m^3]; in [1000, 25000] (steel 7850, aluminium 2700, sintered iron
+        6800-7400), for default masses and inertias.
+    pressurizing_zone_angle : float, optional
+        Pressurizing zone [rad]; default twice the angular pitch (thesis §2.4.2).
+    drag_a1 : float
+        Drag law c = a1 (omega / 1 rad/s)^(-a2) + a3 [N s/m] (Eqn 18).
+    drag_a2 : float
+        Exponent a2 of the drag law [-].
+    drag_a3 : float
+        Constant a3 of the drag law [N s/m].
+    trapped_pressure : str
+        "none" (P_trap = P_out) or the name of a trap case (W, M, T, ...).
+    trap_cases : dict of str to TrappedCaseInput
+        Named peak-overpressure laws; tables given here add to (or replace by name) the built-in W, M and
+        T.
+    steps_per_mesh_period : int, optional
+        Fixed integration steps per mesh period; in [16, 400000]; default from the highest mode.
+    steady_state_tolerance : float
+        Periodic steady state: max change of the mesh force over a period, relative to its range [-].
+    max_mesh_periods : int
+        Cap on the simulated mesh periods per operating point [-]; in [4, 1e6].
+    """
 
     mesh_stiffness: Annotated[float, _quantity("N/m"),
                               _within(1e5, 1e11, low_inclusive=True, high_inclusive=True,

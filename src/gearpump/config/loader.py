@@ -47,8 +47,11 @@ def _nesting_depth(node: object, limit: int) -> int:
 
 
 def _parse_toml(text: str, key: str, shown: str) -> dict:
-    """``tomllib.loads`` with its failures (syntax, nesting past the recursion limit) as one
-    :class:`InputError` on ``key``."""
+    """Parse TOML text with ``tomllib.loads``, its failures turned into one InputError.
+
+    Syntax errors and nesting past the recursion limit become one :class:`InputError` on
+    ``key``.
+    """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
@@ -70,6 +73,11 @@ def load_pump_file(path: str | Path, overrides: Iterable[str] = ()) -> PumpInput
         The pump file.
     overrides : iterable of str
         ``dotted.key=value`` strings, applied in order (see :func:`apply_overrides`).
+
+    Returns
+    -------
+    PumpInput
+        The validated, frozen pump, SI inside.
 
     Raises
     ------
@@ -99,6 +107,18 @@ def pump_from_dict(raw: Mapping, source: str = "<dict>") -> PumpInput:
     units must be strings such as ``"40 mm"``; a bare number for a dimensional key is an
     error.
 
+    Parameters
+    ----------
+    raw : Mapping
+        Sections as nested dicts.
+    source : str
+        Where it came from (a pump-file path, or ``"<dict>"``).
+
+    Returns
+    -------
+    PumpInput
+        The validated, frozen pump, SI inside.
+
     Raises
     ------
     InputError
@@ -117,8 +137,22 @@ def pump_from_dict(raw: Mapping, source: str = "<dict>") -> PumpInput:
 
 
 def replace_si(pump: PumpInput, updates: Mapping[str, object]) -> PumpInput:
-    """A copy of ``pump`` with dotted keys set to SI values, validated by the same rules as
-    a pump file (``pump.model_copy(update=...)`` validates nothing).
+    """Return a copy of ``pump`` with dotted keys set to SI values, validated like a pump file.
+
+    ``pump.model_copy(update=...)`` would validate nothing.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        The pump.
+    updates : Mapping
+        ``{"dotted.key": value}``; a number is taken in the key's SI unit, a string with a unit
+        goes through the unit parser.
+
+    Returns
+    -------
+    PumpInput
+        The validated copy.
 
     Raises
     ------
@@ -134,6 +168,18 @@ def apply_overrides(raw: Mapping, overrides: Iterable[str]) -> dict:
     The value is read as a TOML literal (``[12, 12]``, ``"30 mm"``, ``0.5``, ``true``); when it
     is not one, it is taken as a plain string, so ``gears.facewidth=30mm`` works too.
     Missing intermediate tables are created.
+
+    Parameters
+    ----------
+    raw : Mapping
+        Sections as nested dicts (not changed).
+    overrides : iterable of str
+        ``dotted.key=value`` strings, applied in order.
+
+    Returns
+    -------
+    dict
+        The updated deep copy.
 
     Raises
     ------
@@ -162,7 +208,7 @@ def apply_overrides(raw: Mapping, overrides: Iterable[str]) -> dict:
 
 
 def _override_value(text: str, override: str = "") -> object:
-    """A TOML literal if ``text`` is one, else the stripped text as a string."""
+    """Return a TOML literal if ``text`` is one, else the stripped text as a string."""
     try:
         parsed = tomllib.loads(f"value = {text}")
     except tomllib.TOMLDecodeError:

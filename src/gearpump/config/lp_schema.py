@@ -19,7 +19,21 @@ _Coefficient = Annotated[_PlainNumber, _within(0.0, 1.0, high_inclusive=True)]
 
 
 class DischargeCoefficients(_Section):
-    """Orifice discharge coefficients C_d per connection type (table ``[lp.discharge_coefficients]``)."""
+    """Orifice discharge coefficients C_d per connection type (table ``[lp.discharge_coefficients]``).
+
+    Attributes
+    ----------
+    port : float
+        Tooth space to inlet/outlet port [-].
+    groove : float
+        Tooth space to a relief or lateral groove [-].
+    mesh : float
+        Between tooth spaces in the mesh (throats) [-].
+    line : float
+        Outlet chamber to the delivery line [-].
+    load : float
+        Load orifice at the end of the line [-].
+    """
 
     port: _Coefficient = Field(0.7, description="Tooth space to inlet/outlet port [-].")
     groove: _Coefficient = Field(0.7, description="Tooth space to a relief or lateral groove [-].")
@@ -29,8 +43,19 @@ class DischargeCoefficients(_Section):
 
 
 class BearingsInput(_Section):
-    """Journal bearings of both gears (section ``[bearings]``): each gear runs in two plain
-    bushings, one on each side, of the same size."""
+    """Journal bearings of both gears (section ``[bearings]``).
+
+    Each gear runs in two plain bushings, one on each side, of the same size.
+
+    Attributes
+    ----------
+    diameter : float
+        Journal diameter D [m]; > 0.
+    length : float
+        Length L of one bushing [m]; > 0.
+    radial_clearance : float
+        Radial clearance C of a bushing [m]; > 0.
+    """
 
     diameter: Annotated[float, _quantity("m"), _within(0.0)] = Field(
         description="Journal diameter D [m]; > 0.")
@@ -41,7 +66,46 @@ class BearingsInput(_Section):
 
 
 class LPInput(_Section):
-    """Lumped-parameter fluid model (section ``[lp]``)."""
+    """Lumped-parameter fluid model (section ``[lp]``).
+
+    Attributes
+    ----------
+    outlet_volume : float, optional
+        Outlet chamber volume [m^3]; default 10 x the displacement per rev.
+    delivery : {"orifice", "pressure"}
+        End of the delivery line: "orifice" (a line volume and a load orifice sized for the outlet
+        pressure) or "pressure" (the outlet pressure is imposed behind the line resistance).
+    line_volume : float, optional
+        Delivery-line volume [m^3] (orifice delivery); default 10 x the displacement per rev.
+    line_diameter : float
+        Diameter of the delivery-line connection [m] (its orifice area); (0, 1 m].
+    load_orifice_area : float, optional
+        Load orifice area [m^2]; default: adjusted so that the mean line pressure equals
+        operating.outlet_pressure.
+    discharge_coefficients : DischargeCoefficients
+        C_d per connection type.
+    transition_reynolds : float
+        Laminar-turbulent transition Reynolds number of the orifices [-] (700 = C_d x the critical flow
+        number 1000 of LMS Amesim); 1-1e5.
+    axial_slices : int
+        Axial slices of a helical pair, each with its own CVs [-]; 1-64 (spur pairs use one).
+    periodic_tolerance : float
+        Periodic steady state: largest change of any CV pressure over one mesh cycle, relative to the
+        outlet-inlet pressure difference [-]; 1e-10 to 1e-2.
+    max_cycles : int
+        Most mesh cycles to reach the periodic state [-]; 2-100000.
+    hydromechanical_efficiency : float
+        Hydro-mechanical efficiency eta_HM for the mesh force (thesis Eqns 36-40) [-]; 1 neglects the drag
+        torques (Eqn 40).
+    micromotion_tolerance : float
+        Coupled solution: RMS change of the gear-centre positions between two iterations [m]; 1e-10 to
+        1e-4 m.
+    micromotion_iterations : int
+        Most LP / loads / bearings iterations of the coupled solution, per grid level [-].
+    newton_tolerance : float
+        Newton iterations stop when no pressure changes by more [Pa]; 1e-6 to 100 Pa (below 1e-6 Pa a
+        correction is round-off of a pressure of hundreds of bar, and the iterations could never stop).
+    """
 
     outlet_volume: _Volume | None = Field(
         None, description="Outlet chamber volume [m^3]; default 10 x the displacement per rev.")

@@ -116,7 +116,36 @@ _Polygon = Annotated[
 
 
 class GearsInput(_Section):
-    """Geometry of the gear pair (section ``[gears]``); one value per gear is (driving, driven)."""
+    """Geometry of the gear pair (section ``[gears]``); one value per gear is (driving, driven).
+
+    Attributes
+    ----------
+    teeth : tuple of int
+        Numbers of teeth (driving, driven) [-]; whole numbers >= 5.
+    normal_module : float
+        Normal module m_n [m]; > 0.
+    normal_pressure_angle : float
+        Normal pressure angle alpha_n [rad]; in (0, 45 deg).
+    helix_angle : float
+        Helix angle beta [rad]; in [0, 45 deg); 0 = spur gears.
+    facewidth : float
+        Face width b (axial length) [m]; in [0.5, 100] x normal_module.
+    profile_shift : tuple of float
+        Profile shift coefficients x (driving, driven) [-].
+    addendum_coefficient : float
+        Addendum coefficient h_a* (tip height / m_n) [-]; > 0.
+    dedendum_coefficient : float
+        Dedendum coefficient h_f* (root depth / m_n) [-]; > 0.
+    root_fillet_coefficient : float, optional
+        Tool tip radius coefficient rho_f* (radius / m_n) [-]; >= 0; default min(0.38, 95 % of the largest
+        radius the rack tip can hold).
+    tip_diameter : tuple of float, optional
+        Tip diameters (driving, driven) [m]; default from addendum.
+    center_distance : float, optional
+        Operating centre distance a [m]; default from backlash.
+    backlash : float, optional
+        Normal backlash j_bn [m]; >= 0; default 0 (tight mesh).
+    """
 
     teeth: Annotated[tuple[_TeethCount, _TeethCount], _pair(False)] = Field(
         description="Numbers of teeth (driving, driven) [-]; whole numbers >= 5.")
@@ -152,6 +181,24 @@ class ReliefGroovesInput(_Section):
 
     ``kind = "rectangular"``: two rectangles separated by a bridge of ``bridge_width`` across
     the line of centres; ``kind = "polygon"``: explicit outlines in the pump frame.
+
+    Attributes
+    ----------
+    kind : {"rectangular", "polygon"}
+        Groove description: "rectangular" or "polygon".
+    depth : float
+        Axial depth of the grooves [m]; > 0.
+    sides : int
+        Number of lateral plates carrying the grooves [-]; 1 or 2.
+    bridge_width : float, optional
+        Rectangular: distance between the inlet-side and outlet-side groove edges, perpendicular to the
+        line of centres [m]; > 0.
+    offset : float
+        Rectangular: shift of the bridge centre towards the outlet (-y) [m]; default 0.
+    inlet_polygon : tuple of tuple of float, optional
+        Polygon: inlet-side groove outline, points (x, y) [m], pump frame.
+    outlet_polygon : tuple of tuple of float, optional
+        Polygon: outlet-side groove outline, points (x, y) [m], pump frame.
     """
 
     kind: Literal["rectangular", "polygon"] = Field(
@@ -217,6 +264,19 @@ class LateralGrooveInput(_Section):
 
     Angles are measured at the centre of ``gear`` from the line of centres (the ray towards
     the other gear), turning towards ``side``.
+
+    Attributes
+    ----------
+    gear : int
+        Gear next to the groove [-]: 1 driving, 2 driven.
+    side : {"inlet", "outlet"}
+        "inlet" (+y) or "outlet" (-y) side.
+    start_angle : float
+        Angle where the groove starts [rad]; in [0, 360 deg).
+    end_angle : float
+        Angle where the groove ends [rad]; in (start_angle, 360 deg].
+    depth : float
+        Axial depth of the groove [m]; > 0.
     """
 
     gear: _GearNumber = Field(description="Gear next to the groove [-]: 1 driving, 2 driven.")
@@ -241,7 +301,26 @@ class LateralGrooveInput(_Section):
 
 
 class CasingInput(_Section):
-    """Casing, clearances, ports and grooves (section ``[casing]``)."""
+    """Casing, clearances, ports and grooves (section ``[casing]``).
+
+    Attributes
+    ----------
+    radial_clearance : tuple of float
+        Radial tip-to-bore clearance (driving, driven) [m]; each > 0; a single value is used for both
+        gears.
+    lateral_clearance : float
+        Axial clearance between a gear face and a lateral plate [m]; > 0.
+    inlet_port_angle : float
+        Angular extent of the inlet port opening on each gear bore, from the line of centres on the inlet
+        side [rad]; in (0, 180 deg).
+    outlet_port_angle : float
+        Angular extent of the outlet port opening on each gear bore, from the line of centres on the
+        outlet side [rad]; in (0, 180 deg).
+    relief_grooves : ReliefGroovesInput, optional
+        Relief grooves around the mesh; none by default.
+    lateral_grooves : tuple of LateralGrooveInput
+        Grooves along the bores on the lateral plates; none by default.
+    """
 
     radial_clearance: Annotated[
         tuple[_PositiveLength, _PositiveLength], _pair(True)
@@ -270,6 +349,23 @@ class OilInput(_Section):
     (Barus). A named model (``"VG32"``, ``"VG46"``, ``"ATF"``) computes density, bulk modulus
     (Tait) and viscosity (ASTM D341 + Barus) from the temperature; the three values must then
     not be given (gearpump.fluid.oil).
+
+    Attributes
+    ----------
+    model : {"constant", "VG32", "VG46", "ATF"}
+        Oil property model: "constant", "VG32", "VG46" or "ATF".
+    density : float, optional
+        Density rho [kg/m^3]; in [500, 2500] (constant model; hydraulic fluids are 800-1250).
+    viscosity : float, optional
+        Dynamic viscosity mu [Pa s]; in [0.1, 1e5] mPa s (constant model).
+    bulk_modulus : float, optional
+        Bulk modulus K [Pa]; in [0.01, 10000] GPa (constant model; mineral oils 1.2-2 GPa, heavily aerated
+        oil down to about 0.1 GPa; values far above 10 GPa stand for the incompressible limit).
+    pressure_viscosity : float, optional
+        Barus pressure-viscosity coefficient alpha [1/Pa]; in [0, 100] 1/GPa (mineral oils 15-25 1/GPa);
+        default 0 for the constant model, the oil's value for a named model.
+    vapour_pressure : float
+        Vapour pressure p_v (absolute) [Pa]; in [0, 1] bar.
     """
 
     model: Literal["constant", "VG32", "VG46", "ATF"] = Field(
@@ -316,7 +412,19 @@ class OilInput(_Section):
 
 
 class OperatingInput(_Section):
-    """Operating point (section ``[operating]``); pressures are absolute."""
+    """Operating point (section ``[operating]``); pressures are absolute.
+
+    Attributes
+    ----------
+    speed : float
+        Angular speed of the driving gear omega [rad/s]; in [1, 30000] rpm.
+    outlet_pressure : float
+        Outlet (delivery) pressure, absolute [Pa]; in (0, 2000] bar and >= inlet_pressure.
+    inlet_pressure : float
+        Inlet (suction) pressure, absolute [Pa]; in (0, 2000] bar.
+    temperature : float
+        Oil temperature T [K]; in [-60, 250] degC.
+    """
 
     speed: Annotated[float, _quantity("rad/s"),
                      _within(MIN_SPEED, MAX_SPEED, low_inclusive=True, high_inclusive=True,
@@ -346,7 +454,18 @@ class OperatingInput(_Section):
 
 
 class KinematicsSettings(_Section):
-    """Numerical settings of the kinematic analysis (optional section ``[kinematics]``)."""
+    """Numerical settings of the kinematic analysis (optional section ``[kinematics]``).
+
+    Attributes
+    ----------
+    angular_step : float
+        Step of the driving-gear angle [rad]; in [0.01, 2] deg (finer steps cost time and gain nothing:
+        the areas are already converged to 1e-5 at 0.1 deg).
+    axial_slices : int
+        Axial slices of a helical gear [-]; whole number in [1, 400].
+    flank_points : int
+        Points per tooth flank [-]; whole number in [20, 2000].
+    """
 
     angular_step: Annotated[
         float, _quantity("rad"),
@@ -362,7 +481,17 @@ class KinematicsSettings(_Section):
 
 
 class PumpInfo(_Section):
-    """Identification of the pump (optional section ``[pump]``)."""
+    """Identification of the pump (optional section ``[pump]``).
+
+    Attributes
+    ----------
+    name : str
+        Short name; the loader defaults it to the file stem.
+    description : str
+        Free text.
+    stated_displacement : float, optional
+        Displacement stated by the maker [m^3/rev]; > 0; for comparison.
+    """
 
     name: Annotated[str, AfterValidator(_non_empty)] = Field(
         "unnamed", description="Short name; the loader defaults it to the file stem.")
@@ -372,7 +501,31 @@ class PumpInfo(_Section):
 
 
 class PumpInput(_Section):
-    """A complete pump description: every section, plus where it came from."""
+    """A complete pump description: every section, plus where it came from.
+
+    Attributes
+    ----------
+    pump : PumpInfo
+        Identification.
+    gears : GearsInput
+        Gear pair geometry.
+    casing : CasingInput
+        Casing, clearances, ports, grooves.
+    oil : OilInput
+        Oil properties.
+    operating : OperatingInput
+        Operating point.
+    kinematics : KinematicsSettings
+        Numerical settings.
+    dynamics : DynamicsInput
+        Chapter 2 dynamic model.
+    lp : LPInput
+        Chapter 3 lumped-parameter model.
+    bearings : BearingsInput, optional
+        Journal bearings (needed for the gear micromotion).
+    source : str
+        Pump-file path, or "<dict>".
+    """
 
     _internal_fields: ClassVar[frozenset[str]] = frozenset({"source"})
 
@@ -391,7 +544,7 @@ class PumpInput(_Section):
     source: str = Field("<dict>", description='Pump-file path, or "<dict>".')
 
     def replace(self, updates: "dict[str, object]") -> "PumpInput":
-        """A validated, frozen copy with dotted keys changed.
+        """Return a validated, frozen copy with dotted keys changed.
 
         Parameters
         ----------
@@ -399,6 +552,11 @@ class PumpInput(_Section):
             ``{"operating.speed": "1500 rpm", "casing.radial_clearance": "30 um"}``: a string
             with a unit goes through the pump-file unit parser, a plain number is taken as the
             key's SI unit (as in Python construction of the schema).
+
+        Returns
+        -------
+        PumpInput
+            The copy; ``self`` is not changed.
 
         Raises
         ------
@@ -429,8 +587,10 @@ class PumpInput(_Section):
 
     @model_validator(mode="after")
     def _sizes_fit_the_gears(self) -> "PumpInput":
-        """Clearances, groove depths and groove outlines on the scale of the gears (a value
-        metres away from a millimetre gear is a typing error, not a design)."""
+        """Check clearances, groove depths and groove outlines on the scale of the gears.
+
+        A value metres away from a millimetre gear is a typing error, not a design.
+        """
         module = self.gears.normal_module
         low, high = FACEWIDTH_PER_MODULE
         if not low * module <= self.gears.facewidth <= high * module:
@@ -477,8 +637,11 @@ def _nominal_gear_extent(gears: GearsInput) -> tuple[float, tuple[float, float]]
 
 
 def _grooves_near_the_mesh(gears: GearsInput, grooves: ReliefGroovesInput) -> None:
-    """Relief grooves must lie where the gears mesh: the pump frame has gear 1 at the origin
-    and gear 2 at (a, 0); a groove outside the tip circles' bounding box cannot face a space."""
+    """Check that the relief grooves lie where the gears mesh.
+
+    The pump frame has gear 1 at the origin and gear 2 at (a, 0); a groove outside the tip
+    circles' bounding box cannot face a space.
+    """
     centre, (tip1, tip2) = _nominal_gear_extent(gears)
     reach = max(tip1, tip2)
     if grooves.kind == "rectangular":
@@ -504,6 +667,19 @@ def _grooves_near_the_mesh(gears: GearsInput, grooves: ReliefGroovesInput) -> No
 
 
 def field_hint(location: tuple[str | int, ...]) -> str:
-    """What the field at ``location`` below :class:`PumpInput` holds, e.g. ``'Face width b
-    [m]; ...; write a length, e.g. "40 mm"'``; empty when the location is not a field."""
+    """Describe the field at ``location`` below :class:`PumpInput`.
+
+    For example ``'Face width b [m]; ...; write a length, e.g. "40 mm"'``.
+
+    Parameters
+    ----------
+    location : tuple of str or int
+        Path of the field (pydantic error location), e.g. ``("gears", "facewidth")``.
+
+    Returns
+    -------
+    str
+        The field's description with its unit and how to write it; empty when the location
+        is not a field.
+    """
     return _field_hint_in(location, PumpInput)

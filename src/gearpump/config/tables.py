@@ -1,6 +1,8 @@
-"""Measured-data tables (CSV) at the edge: every column header carries its unit in brackets,
-e.g. ``speed [rpm]``, ``delta_p [bar]``, ``flow [L/min]``, ``torque [N*m]``. Values are
-converted once to SI with pint; lines starting with ``#`` are comments."""
+"""Measured-data tables (CSV) at the edge: every column header carries its unit in brackets.
+
+For example ``speed [rpm]``, ``delta_p [bar]``, ``flow [L/min]``, ``torque [N*m]``. Values are
+converted once to SI with pint; lines starting with ``#`` are comments.
+"""
 
 from __future__ import annotations
 
@@ -21,10 +23,29 @@ _HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[(.*)\])?\s*$")
 
 
 def read_table(path, columns: dict[str, str], optional: dict[str, str] | None = None) -> dict:
-    """Read ``path``; ``columns`` maps required names to SI units, ``optional`` likewise.
+    """Read a CSV table whose header gives each column's unit (``speed [rpm]``).
 
-    Returns a dict name -> float array [SI]. Dimensionless columns use unit ``"1"`` and
-    may be written ``name [-]`` or without brackets.
+    Dimensionless columns use unit ``"1"`` and may be written ``name [-]`` or without
+    brackets. Values are converted to the requested SI units with pint.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+    columns : dict of str to str
+        Required column names and their SI units.
+    optional : dict of str to str, optional
+        Optional column names and their SI units.
+
+    Returns
+    -------
+    dict of str to ndarray
+        Column name -> values in SI units.
+
+    Raises
+    ------
+    InputError
+        For an unreadable file, a missing column, a wrong unit or a bad value.
     """
     optional = optional or {}
     path = Path(path)

@@ -117,14 +117,22 @@ def _dimension_text(dimensionality) -> str:
 
 @lru_cache(maxsize=1)
 def _by_dimensionality() -> dict[object, str]:
-    """Representative unit of each named dimension, keyed by pint dimensionality."""
+    """Return the representative unit of each named dimension, keyed by pint dimensionality."""
     return {UNIT_REGISTRY.parse_units(unit).dimensionality: unit for unit in _DIMENSION_NAMES}
 
 
 def describe_unit(expected_unit: str) -> str:
     """Say in words what a value in ``expected_unit`` is, with an example.
 
-    Returns e.g. ``'a length, e.g. "40 mm"'`` for ``"m"``.
+    Parameters
+    ----------
+    expected_unit : str
+        SI unit of the key (pint syntax), e.g. ``"m"``.
+
+    Returns
+    -------
+    str
+        For example ``'a length, e.g. "40 mm"'`` for ``"m"``.
     """
     if expected_unit in _EXPECTED:
         what, example = _EXPECTED[expected_unit]
@@ -217,6 +225,25 @@ def pair_items(key: str, raw: object, allow_scalar: bool = False) -> tuple[objec
 
     A list or tuple must have exactly two items. A scalar is duplicated when
     ``allow_scalar``; otherwise it is an error.
+
+    Parameters
+    ----------
+    key : str
+        Dotted key, named in a refusal.
+    raw : object
+        The value as written.
+    allow_scalar : bool
+        Accept one value for both gears.
+
+    Returns
+    -------
+    tuple
+        ``(driving, driven)`` raw items.
+
+    Raises
+    ------
+    InputError
+        For a list of another length, or a scalar when not ``allow_scalar``.
     """
     if isinstance(raw, (list, tuple)):
         if len(raw) != 2:
@@ -236,6 +263,27 @@ def parse_quantity_pair(
 
     Items are reported as ``key[0]`` (driving gear) and ``key[1]`` (driven gear). A scalar
     such as ``"20 um"`` is accepted for both gears only when ``allow_scalar``.
+
+    Parameters
+    ----------
+    key : str
+        Dotted key, named in a refusal.
+    raw : object
+        The value as written.
+    unit : str
+        SI unit to convert to (pint syntax).
+    allow_scalar : bool
+        Accept one value for both gears.
+
+    Returns
+    -------
+    tuple of float
+        ``(driving, driven)`` in ``unit``.
+
+    Raises
+    ------
+    InputError
+        For a bad item (no unit, wrong dimension, not finite) or a wrong count.
     """
     first, second = pair_items(key, raw, allow_scalar)
     if isinstance(raw, (list, tuple)):
@@ -245,5 +293,18 @@ def parse_quantity_pair(
 
 
 def to_display(value: float, unit: str, display_unit: str) -> float:
-    """Convert an SI ``value`` in ``unit`` to ``display_unit`` for messages (e.g. rad -> deg)."""
+    """Convert an SI ``value`` in ``unit`` to ``display_unit`` for messages (e.g. rad -> deg).
+
+    Parameters
+    ----------
+    value : float
+        The value in ``unit``.
+    unit, display_unit : str
+        Units (pint syntax).
+
+    Returns
+    -------
+    float
+        The value in ``display_unit``.
+    """
     return float(UNIT_REGISTRY.Quantity(value, unit).to(display_unit).magnitude)

@@ -1,5 +1,6 @@
-"""Shared validators of the pump-file schema: rule errors, unit-aware fields, ranges, the
-section base class.
+"""Shared validators of the pump-file schema.
+
+Rule errors, unit-aware fields, ranges, the section base class.
 
 :mod:`gearpump.config.schema` and its sub-schemas (:mod:`gearpump.config.dynamics_schema`,
 :mod:`gearpump.config.lp_schema`) all import from here, so no schema module needs another
@@ -22,6 +23,13 @@ class RuleViolation(ValueError):
 
     ``path`` holds key segments (str for keys, int for list items) to append to the location
     pydantic reports, for rules checked at model level that concern one field.
+
+    Parameters
+    ----------
+    rule : str
+        What the value must be (the RULE of ``error: KEY = VALUE: RULE``).
+    *path : str or int
+        Key segments below the reported location.
     """
 
     def __init__(self, rule: str, *path: str | int):
@@ -59,7 +67,7 @@ def _quantity(unit: str) -> BeforeValidator:
 
 
 def _plain_number(value: object) -> float:
-    """A dimensionless number: int or float, never a string."""
+    """Validate a dimensionless number: int or float, never a string."""
     if isinstance(value, str):
         raise RuleViolation(
             "is dimensionless: write a plain number such as 0.25, without a unit or quotes"
@@ -72,7 +80,7 @@ def _plain_number(value: object) -> float:
 
 
 def _whole_number(value: object) -> int:
-    """A count: an int, never a float, bool or string."""
+    """Validate a count: an int, never a float, bool or string."""
     if isinstance(value, str):
         raise RuleViolation(
             "is a count: write a plain whole number such as 14, without a unit or quotes"
@@ -180,5 +188,5 @@ class _Section(BaseModel):
 
     @classmethod
     def _prepare(cls, data: dict, info: ValidationInfo) -> dict:
-        """Hook for section-specific work on the raw table (after the unknown-key check)."""
+        """Do section-specific work on the raw table (a hook, after the unknown-key check)."""
         return data
