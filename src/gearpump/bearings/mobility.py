@@ -48,7 +48,7 @@ def journal_velocity(position, load, speed, sense, diameter, length, clearance, 
     speed : array_like, shape (m,)
         Journal speeds [rad/s] (their magnitude is used).
     sense : array_like, shape (m,)
-        +1 counter-clockwise, -1 clockwise.
+        Sense of rotation [-]: +1 counter-clockwise, -1 clockwise.
     diameter, length, clearance : float
         Bushing diameter, length and radial clearance [m].
     viscosity : float

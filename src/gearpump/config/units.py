@@ -180,7 +180,7 @@ def parse_quantity(key: str, raw: object, expected_unit: str) -> float:
     Returns
     -------
     float
-        The magnitude in ``expected_unit`` (finite).
+        The magnitude in ``expected_unit`` [``expected_unit``], finite.
 
     Raises
     ------
@@ -278,7 +278,7 @@ def parse_quantity_pair(
     Returns
     -------
     tuple of float
-        ``(driving, driven)`` in ``unit``.
+        ``(driving, driven)`` [``unit``].
 
     Raises
     ------
@@ -298,13 +298,13 @@ def to_display(value: float, unit: str, display_unit: str) -> float:
     Parameters
     ----------
     value : float
-        The value in ``unit``.
+        The value [``unit``].
     unit, display_unit : str
         Units (pint syntax).
 
     Returns
     -------
     float
-        The value in ``display_unit``.
+        The value [``display_unit``].
     """
     return float(UNIT_REGISTRY.Quantity(value, unit).to(display_unit).magnitude)

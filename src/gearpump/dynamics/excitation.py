@@ -35,7 +35,8 @@ class UnitLoadTables:
         Generalized force :math:`[F_{x1}, F_{y1}, T_{p1}, F_{x2}, F_{y2}, T_{p2}]` per pascal of
         pressure rise [N/Pa, N m/Pa], dynamic frame, no trapped overpressure.
     per_trapped_overpressure : ndarray, shape (n_table, 6)
-        The same per pascal of peak trapped overpressure, with no pressure rise.
+        The same per pascal of peak trapped overpressure, with no pressure rise
+        [N/Pa, N m/Pa].
     """
 
     per_pressure_rise: np.ndarray

@@ -196,10 +196,15 @@ class DynamicParameters:
         return m, c, k
 
     def dynamic_frame(self) -> np.ndarray:
-        r"""Return the rows :math:`e_x, e_y` of the dynamic frame in pump-frame components [-].
+        r"""Return the rows :math:`e_x, e_y` of the dynamic frame in pump-frame components.
 
-        :math:`e_x = (\cos\alpha_{wt}, -\sin\alpha_{wt})`, :math:`e_y = (\sin\alpha_{wt}, \cos\alpha_{wt})`
-        (thesis Fig. 1: y along the line of action).
+        :math:`e_x = (\cos\alpha_{wt}, -\sin\alpha_{wt})`, :math:`e_y = (\sin\alpha_{wt},
+        \cos\alpha_{wt})` (thesis Fig. 1: y along the line of action).
+
+        Returns
+        -------
+        ndarray, shape (2, 2)
+            Rows :math:`e_x, e_y` [-].
         """
         a = self.operating_pressure_angle
         return np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])

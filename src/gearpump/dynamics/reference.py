@@ -33,7 +33,8 @@ def reference_response(setup: OperatingSetup, params: DynamicParameters, n_perio
     rtol : float
         Relative tolerance of RK45 [-].
     atol : float or ndarray, optional
-        Absolute tolerance; 1e-9 m (rad) on positions and 1e-6 m/s on velocities by default.
+        Absolute tolerance [m, rad; m/s, rad/s]; 1e-9 on positions and 1e-6 on velocities
+        by default.
 
     Returns
     -------

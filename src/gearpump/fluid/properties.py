@@ -49,7 +49,7 @@ class OilState:
     floor_pressure : float
         Floor pressure :math:`P_f = \max(p_v, 500\,Pa)` of the vapour / gas-release model [Pa].
     law : ndarray, shape (7,)
-        Density-law parameters for the solver (:mod:`gearpump.fluid.density_kernel`).
+        Density-law parameters for the solver (:mod:`gearpump.fluid.density_kernel`), SI.
     """
 
     name: str

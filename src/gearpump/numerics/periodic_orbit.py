@@ -22,11 +22,11 @@ class PeriodicOrbit:
     Attributes
     ----------
     states : ndarray, shape (n, m, d)
-        States at the frames 0 .. n-1 (units of ``x``).
+        States at the frames 0 .. n-1 (units of x).
     iterations : int
         Newton steps taken [-].
     residual : float
-        Largest return error abs(x(n) - x(0)) of the last integration (units of ``x``).
+        Largest return error abs(x(n) - x(0)) of the last integration (units of x).
     converged : bool
         Whether the residual fell below the tolerance.
     """
@@ -46,14 +46,14 @@ def integrate_period(rhs, x0, n_frames: int) -> np.ndarray:
         ``rhs(s, x)`` gives :math:`dx/ds` [units of x per frame] for the frame position ``s``
         (a float) and states of the shape of ``x0``.
     x0 : ndarray, shape (..., m, d)
-        Initial states.
+        Initial states (units of x).
     n_frames : int
         Frames per period :math:`n` [-].
 
     Returns
     -------
     ndarray, shape (n + 1, ..., m, d)
-        States at the frames 0 .. n; NaN from the first non-finite state on.
+        States at the frames 0 .. n (units of x); NaN from the first non-finite state on.
     """
     out = np.empty((n_frames + 1,) + np.shape(x0))
     x = np.asarray(x0, dtype=float)

@@ -24,7 +24,7 @@ def new_figure(nrows: int = 1, ncols: int = 1, figsize=(8, 5), **subplot_kw):
     -------
     fig : matplotlib.figure.Figure
         The new figure.
-    axes : Axes or ndarray of Axes
+    axes : Axes or array of Axes
         Its axes.
     """
     from matplotlib.figure import Figure

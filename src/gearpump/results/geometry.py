@@ -57,7 +57,13 @@ class GeometryResult(Result):
         return out
 
     def to_json(self) -> str:
-        """Return the summary as indented JSON text."""
+        """Return the summary as indented JSON text.
+
+        Returns
+        -------
+        str
+            :meth:`summary` as JSON (SI units in the key names).
+        """
         return json.dumps(self.summary(), indent=2)
 
     def _dataset(self) -> xr.Dataset:
@@ -72,12 +78,34 @@ class GeometryResult(Result):
         return ds
 
     def save_json(self, path) -> Path:
-        """Write the summary as JSON to ``path`` atomically and return ``path``."""
+        """Write the summary as JSON atomically.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target file.
+
+        Returns
+        -------
+        Path
+            ``path``.
+        """
         return write_text_atomic(path, self.to_json() + "\n")
 
     @staticmethod
     def load_dataset(path) -> xr.Dataset:
-        """Read a saved NetCDF dataset into memory (units in each variable's ``attrs``)."""
+        """Read a saved NetCDF dataset into memory.
+
+        Parameters
+        ----------
+        path : str or Path
+            A NetCDF file written by :meth:`save`.
+
+        Returns
+        -------
+        xarray.Dataset
+            The data (SI, units in each variable's ``attrs``).
+        """
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             return ds.load()
 

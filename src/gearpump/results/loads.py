@@ -119,7 +119,20 @@ class LoadsResult(DatasetResult):
         }
 
     def plot_files(self, path, others=()) -> list:
-        """Write the figure (``others`` dashed, dotted) to ``path`` (atomic); returns ``[path]``."""
+        """Write the figure to ``path`` atomically, other methods' results dashed and dotted.
+
+        Parameters
+        ----------
+        path : str or Path
+            Target file; its suffix picks the format.
+        others : tuple of LoadsResult
+            Results of other methods drawn with the same axes.
+
+        Returns
+        -------
+        list of Path
+            ``[path]``.
+        """
         from gearpump.plotting import save_figure
 
         return [save_figure(self._figure(others=others), path)]
