@@ -84,7 +84,8 @@ class DynamicParameters:
     def mesh_vector(self) -> np.ndarray:
         r"""Mesh vector :math:`\mathbf w = [0, 1, r_1, 0, -1, -r_2]` [-, m].
 
-        The relative mesh displacement is :math:`\delta = \mathbf w^T q` (thesis Eqn 3).
+        The relative mesh displacement is :math:`\delta = \mathbf w^T q` (thesis Eqn 3, its
+        signs fixed to this frame: each rotation positive in its gear's sense of rotation).
         """
         r1, r2 = self.base_radii
         return np.array([0.0, 1.0, r1, 0.0, -1.0, -r2])

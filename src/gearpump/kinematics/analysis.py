@@ -77,7 +77,8 @@ def analyse_kinematics(pair: GearPair, speed: float, angular_step: float = math.
     r"""Compute tooth-space volumes, kinematic flow and trapped volume over a revolution.
 
     The outlet flow is the rate at which the tooth spaces open to the outlet shrink (the
-    kinematic flow of an ideal pump, thesis §3.2, Eqns 27-29 with no leakage); it is checked
+    kinematic flow of an ideal pump: the :math:`dV_i/d\vartheta` terms of thesis Eqns 27-29,
+    without leakage); it is checked
     against the closed forms of :mod:`gearpump.kinematics.closed_form` (the displacement
     replaces thesis Eqn 19).
 

@@ -15,9 +15,10 @@ class LoadsResult(DatasetResult):
     r"""Pressure force and torque on both gears over a mesh cycle (``gearpump loads``).
 
     Variables ``force`` [N] (per gear, x and y), ``torque`` [N m], ``force_magnitude`` [N],
-    ``force_angle`` [rad], the normalised force :math:`F^* = F/(2 r_a \Delta P b)` (thesis
-    Eqn 68) and torque :math:`T^* = T/(b\Delta P (r_a^2 - r_f^2)/2)` (Eqn 69) [-], and the
-    axial forces [N] and tilting torques [N m] of helical gears, against ``theta`` [rad].
+    ``force_angle`` [rad], the normalised force :math:`F^* = F/(2 r_a \Delta P b)` and torque
+    :math:`T^* = T/(b\Delta P (r_a^2 - r_f^2)/2)` [-] (thesis Eqns 68-69, with the pressure
+    rise :math:`\Delta P` for the printed :math:`P_{out}`), and the axial forces [N] and
+    tilting torques [N m] of helical gears, against ``theta`` [rad].
 
     Parameters
     ----------
