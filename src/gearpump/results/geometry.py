@@ -39,7 +39,8 @@ class GeometryResult(Result):
     kinematics : KinematicsResult
         Volumes [m^3], flows [m^3/s] and trapped volume [m^3] over a revolution.
     warnings : tuple of str
-        Geometry warnings (undercut, pointed teeth, contact ratio).
+        Legal but suspicious values, one sentence each (undercut, a stated displacement that
+        disagrees, a low contact ratio, zero backlash, a low overlap ratio).
     """
 
     pump: object
