@@ -180,6 +180,9 @@ def test_mkdocs_build_strict(tmp_path):
     api = (site / "api" / "functions" / "index.html").read_text(encoding="utf-8")
     assert "run_lp" in api and "volumetric efficiency" in api   # rendered from the docstrings
     assert ":func:" not in api and ":class:" not in api            # Sphinx roles dropped
+    results = (site / "api" / "results" / "index.html").read_text(encoding="utf-8")
+    assert ":math:" not in results                                  # typeset by MathJax
+    assert '<span class="arithmatex">\\(F^* = F/(2 r_a \\Delta P b)\\)</span>' in results
     assert_offline(site)
 
 
