@@ -172,7 +172,7 @@ def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
     LoadsResult
         Force [N], torque [N m], axial force [N] and tilting torque [N m] per gear and frame.
     """
-    from gearpump.lp.loads import gear_loads
+    from gearpump.loads.pressure_methods import gear_loads
     from gearpump.results.loads import LoadsResult
     from gearpump.studies.geometry import gear_pair_from_input
 

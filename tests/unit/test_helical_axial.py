@@ -12,7 +12,8 @@ from gearpump.cli.main import main
 from gearpump.config import load_pump_file
 from gearpump.kinematics.analysis import with_minimum_backlash
 from gearpump.kinematics.mesh_frame import build_templates
-from gearpump.lp.loads import _space_moment, gear_loads
+from gearpump.loads.inputs import _space_moment
+from gearpump.loads.pressure_methods import gear_loads
 from gearpump.lp.mesh_cells import torque_moments
 from gearpump.studies.geometry import gear_pair_from_input
 from gearpump.studies.lp import solve_lp
@@ -173,7 +174,7 @@ def test_axial_force_and_tilting_match_a_3d_quadrature_of_the_helicoid(helical, 
     helicoid of each gear's own hand (the LP slices' stagger: +zeta tan(beta)/r on gear 1,
     the opposite on gear 2): the slice model of helical_loads (slice forces, screw identity,
     moments of the axial-force density) against a direct 3D surface quadrature."""
-    from gearpump.lp.loads import helical_loads
+    from gearpump.loads.helical import helical_loads
 
     _, pair = helical
     tpl = build_templates(with_minimum_backlash(pair), flank_points=20)

@@ -17,7 +17,7 @@ import pytest
 
 import gearpump as gp
 from gearpump.config import load_pump_file
-from gearpump.lp.loads import gear_loads
+from gearpump.loads.pressure_methods import gear_loads
 from gearpump.studies.geometry import gear_pair_from_input
 
 STORED = json.loads((Path(__file__).parent / "data" / "loads_regression.json").read_text())

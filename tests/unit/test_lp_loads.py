@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from gearpump.config import load_pump_file
-from gearpump.lp.loads import gear_loads
+from gearpump.loads.pressure_methods import gear_loads
 from gearpump.studies.geometry import gear_pair_from_input
 from gearpump.studies.lp import solve_lp
 
@@ -110,7 +110,7 @@ def test_helical_slices_smooth_the_trapping(helical, solution):
 
 
 def test_pm2_is_cm_with_two_contacts_and_pm1_with_one(solution):
-    from gearpump.lp.loads import double_contact
+    from gearpump.loads.pressure_methods import double_contact
 
     sol, pair = solution
     cm, pm1, pm2 = (gear_loads(sol, pair, m) for m in ("CM", "PM1", "PM2"))

@@ -6,12 +6,13 @@ import numpy as np
 import pytest
 
 from gearpump.bearings.analytic import corrected_force
+from gearpump.bearings.bushing import bushing_positions
 from gearpump.config import load_pump_file
 from gearpump.errors import ConvergenceError
-from gearpump.lp.loads import mesh_forces
+from gearpump.loads.mesh_force import mesh_forces
 from gearpump.lp.network import tip_gaps
 from gearpump.studies.geometry import gear_pair_from_input
-from gearpump.studies.micromotion import bushing_positions, run_micromotion
+from gearpump.studies.micromotion import run_micromotion
 
 EXAMPLE = "examples/ch3_table6.toml"
 
@@ -114,7 +115,7 @@ def test_film_of_the_two_bushings_carries_the_gear_load(cache):
     linearised; one bushing per gear would be 50 % off)."""
     from gearpump.bearings.journal import JournalBearing, film_force_xy
     from gearpump.fluid.properties import oil_state
-    from gearpump.lp.loads import gear_loads
+    from gearpump.loads.pressure_methods import gear_loads
     from gearpump.studies.lp import solve_lp
     from gearpump.studies.micromotion import _positions
 

@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from gearpump.bearings.analytic import corrected_squeeze
+from gearpump.bearings.bushing import bushing_positions, journal_orbits
 from gearpump.bearings.journal import JournalBearing, film_force_xy, solve_bearing
 from gearpump.bearings.mobility import journal_velocity
 from gearpump.bearings.reynolds import film_force
 from gearpump.config.lp_schema import BearingsInput
 from gearpump.numerics.periodic_orbit import periodic_orbit
-from gearpump.studies.micromotion import bushing_positions, journal_orbits
 
 D, L, C, MU, OMEGA = 0.012, 0.010, 12e-6, 0.018, 316.0
 

@@ -3,7 +3,7 @@
 pressures on the tip circles, PM1 torques on both gears against the torque and power
 identities, and the mirror symmetry of the two gears.
 
-Independent integration (written here, not taken from :mod:`gearpump.lp.loads`): a uniform
+Independent integration (written here, not taken from :mod:`gearpump.loads.pressure_methods`): a uniform
 pressure on any open piece of outline loads the gear like the same pressure on the tip-circle
 arc between the same end points (divergence theorem), so away from the mesh window each
 tooth space is integrated on its tip-circle arc between the tip corners, and each tip land
@@ -23,7 +23,7 @@ from gearpump.cli.main import main as cli
 from gearpump.config import load_pump_file
 from gearpump.kinematics.analysis import with_minimum_backlash
 from gearpump.kinematics.mesh_frame import build_templates
-from gearpump.lp.loads import double_contact, gear_loads
+from gearpump.loads.pressure_methods import double_contact, gear_loads
 from gearpump.studies.geometry import gear_pair_from_input
 from gearpump.studies.lp import solve_lp
 

@@ -314,7 +314,7 @@ def _load_influence(tpl: MeshTemplates, reg, merged: dict) -> dict:
     Two more columns hold the first moments :math:`\\int (\\mathbf r - \\mathbf O)\\,
     d(|\\mathbf r - \\mathbf O|^2/2)` along the same pieces (:func:`torque_moments`): the
     moments about x and y of the axial force of a helical gear, whose local density is
-    proportional to the torque's (lp/loads.py).
+    proportional to the torque's (loads/helical.py).
     """
     from shapely.geometry.polygon import orient
 

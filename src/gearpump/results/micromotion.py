@@ -1,10 +1,14 @@
 """Result of the LP model coupled with the gear micromotion (``gearpump lp --micromotion``).
 
 The LP result of the coupled solution, whose summary adds the bearing eccentricities, the
-film thickness and the tip clearances; its figure is the gear-centre orbit.
+film thickness and the tip clearances; its figure is the gear-centre orbit. The study's
+record of the coupled solution (with the centred LP result and the iteration count) is
+:class:`MicromotionSolution`.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -13,6 +17,33 @@ from gearpump.results.lp import LPResult
 
 class MicromotionResult(LPResult):
     """Coupled LP / journal-bearing solution (``gear_centre_offset`` [m] per frame)."""
+
+    @classmethod
+    def from_coupled(cls, sol, pump, *, centred: LPResult, offset, eccentricity_ratio,
+                     min_tip_clearance, iterations: int, residual: float, converged: bool,
+                     wall_time: float) -> MicromotionResult:
+        """The result of the coupled LP solution ``sol`` of ``pump``: the LP dataset with the
+        gear-centre ``offset`` [m] (n, 2, 2), the bushing ``eccentricity_ratio`` (n, 2), the
+        ``min_tip_clearance`` [m] per gear, the coupling's ``iterations`` and ``residual``
+        [m], the centred result's volumetric efficiency and the ``wall_time`` [s]."""
+        result = cls.from_solution(sol, pump)
+        ratio = np.asarray(eccentricity_ratio)
+        ds = result.dataset
+        ds.attrs["micromotion"] = 1
+        ds.attrs["micromotion_iterations"] = iterations
+        ds.attrs["micromotion_residual_m"] = residual
+        ds.attrs["micromotion_converged"] = int(converged)
+        ds.attrs["volumetric_efficiency_centred"] = centred.dataset.attrs["volumetric_efficiency"]
+        ds["gear_centre_offset"] = (("theta", "gear", "xy"), offset,
+                                    {"units": "m", "long_name": "gear-centre offset from the "
+                                                                "bore centre, pump frame"})
+        ds["bearing_eccentricity_ratio"] = (("theta", "gear"), ratio, {"units": "1"})
+        ds.attrs["min_tip_clearance_m"] = list(min_tip_clearance)
+        ds.attrs["eccentricity_ratio"] = ratio.max(axis=0).tolist()
+        ds.attrs["min_film_thickness_m"] = (pump.bearings.radial_clearance
+                                            * (1 - ratio.max(axis=0))).tolist()
+        ds.attrs["wall_time_s"] = wall_time
+        return result
 
     def _draw(self, ax, **kw) -> None:
         """Gear-centre orbits over one mesh cycle, in the pump frame [um]."""
@@ -35,3 +66,23 @@ class MicromotionResult(LPResult):
         fig, ax = new_figure(figsize=(6, 6))
         self._draw(ax, **kw)
         return fig
+
+
+@dataclass(frozen=True)
+class MicromotionSolution:
+    """What the coupled study returns: the coupled ``result``, the ``centred`` LP result,
+    the gear-centre offsets ``eccentricity`` [m] (n, 2, 2), the bushing
+    ``eccentricity_ratio`` (n, 2), the ``min_tip_clearance`` [m] (2,), the coupling's
+    ``iterations``, ``residual`` [m] and ``converged``, and ``centred_start``: the frame-0
+    pressures [Pa] and load-orifice coefficient of the centred run (a finer grid starts
+    from them)."""
+
+    result: MicromotionResult
+    centred: LPResult
+    eccentricity: np.ndarray
+    eccentricity_ratio: np.ndarray
+    min_tip_clearance: np.ndarray
+    iterations: int
+    residual: float
+    converged: bool
+    centred_start: tuple = (None, None)

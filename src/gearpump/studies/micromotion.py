@@ -1,49 +1,44 @@
-"""Gear micromotion coupled with the LP model (thesis §3.3 Eqns 33-34 and the missing §3.6).
+"""Gear micromotion coupled with the LP model (thesis §3.3 Eqns 33-34 and the missing §3.6):
+the orchestration of the coupled loop.
 
-Each gear is held by two bushings and loaded in its plane (4 DOF in all) by
-
-- :math:`\\mathbf F_{p,i}`: the pressure force from the LP pressures (CM, :mod:`gearpump.lp.loads`);
-- :math:`\\mathbf F_{m,i}`: the mesh force along the line of action. Its size follows from the
-  moment balance of the driven gear, :math:`T_{p,2} + T_{d,2} + (\\mathbf r_c - \\mathbf O_2)
-  \\times F_m\\hat{\\mathbf u} = 0` (thesis Eqns 35-40); gear 1 gets the reaction;
-- :math:`\\mathbf F_{b,i}`: the film forces of the two bushings, each carrying half, from the
-  fast corrected model with its squeeze terms (:mod:`gearpump.bearings.mobility`).
-
-The gear inertia is neglected (thesis Eqn 33), but not the squeeze film: the loads vary at
-the mesh frequency :math:`z\\omega`, faster than a journal settles (a time of order
-:math:`1/\\omega`), so a static balance per frame is not the motion. At every instant
-:math:`\\mathbf F_{p,i} + \\mathbf F_{m,i} + \\mathbf F_{b,i}(\\mathbf e_i, \\dot{\\mathbf e}_i) =
-\\mathbf 0` gives the journal velocity (Booker's mobility idea), and the gear-centre offsets
-over the mesh cycle are the periodic solution of that first-order equation
-(:func:`journal_orbits`). The casing bore is taken concentric with the bushings, so the offset
-changes the tip gaps, :math:`h = c_r - \\mathbf e_i\\cdot\\hat{\\mathbf r}`
-(:func:`gearpump.lp.network.tip_gaps`).
+Each gear is held by two bushings and loaded in its plane (4 DOF in all) by the pressure
+force from the LP pressures (CM, :mod:`gearpump.loads.pressure_methods`), the mesh force
+along the line of action from the moment balance of the driven gear (thesis Eqns 35-40,
+:mod:`gearpump.loads.mesh_force`) and the film forces of its two bushings, each carrying
+half. The gear inertia is neglected (Eqn 33) but not the squeeze film: the gear-centre
+offsets over the mesh cycle are the periodic journal orbits under those loads
+(:func:`gearpump.bearings.bushing.journal_orbits`). The casing bore is taken concentric with
+the bushings, so the offset changes the tip gaps, :math:`h = c_r - \\mathbf e_i\\cdot
+\\hat{\\mathbf r}` (:func:`gearpump.lp.network.tip_gaps`).
 
 Coupled solution (designed here: §3.6 is not in the text): LP with centred gears -> loads ->
 journal orbits -> tip gaps -> LP again, starting from the previous pressures, until the RMS
 change of the gear-centre positions between two iterations (over frames and gears) is below
 ``lp.micromotion_tolerance`` (the reported residual). The iteration is Anderson-accelerated
-(depth 8, mixing 0.3); inside the loop the LP runs to 10 times its periodic tolerance, and
-the final state to the full one. A coupling that does not converge in
-``lp.micromotion_iterations`` is refused (:class:`~gearpump.errors.ConvergenceError`).
+(:mod:`gearpump.numerics.anderson`, depth 8, mixing 0.3); inside the loop the LP runs to 10
+times its periodic tolerance, and the final state to the full one. A coupling that does not
+converge in ``lp.micromotion_iterations`` is refused
+(:class:`~gearpump.errors.ConvergenceError`). The result is a
+:class:`~gearpump.results.micromotion.MicromotionSolution`.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
-from gearpump.bearings.analytic import corrected_force
-from gearpump.bearings.mobility import journal_velocity
+from gearpump.bearings.bushing import journal_orbits
 from gearpump.budget import check_time
 from gearpump.config.schema import PumpInput
 from gearpump.errors import ConvergenceError, InputError
-from gearpump.lp.loads import gear_loads
+from gearpump.loads.inputs import load_inputs
+from gearpump.loads.mesh_force import bushing_loads
+from gearpump.loads.pressure_methods import LOAD_METHODS
 from gearpump.lp.network import tip_gaps
-from gearpump.numerics.periodic_orbit import periodic_orbit
+from gearpump.numerics.anderson import accelerate
+from gearpump.results.micromotion import MicromotionResult, MicromotionSolution
 from gearpump.studies.geometry import gear_pair_from_input
 from gearpump.studies.lp import solve_lp
 
@@ -51,104 +46,11 @@ from gearpump.studies.lp import solve_lp
 RELAXATION = 0.3
 
 
-def bushing_positions(load, speed, sense, diameter, length, clearance, viscosity):
-    """Journal-centre offsets [m] (n, 2) and eccentricity ratios for the load (n, 2) [N] on one
-    bushing; ``sense`` +1 counter-clockwise rotation, -1 clockwise."""
-    w = np.hypot(load[:, 0], load[:, 1])
-    r = 0.5 * diameter
-    target = w / (viscosity * abs(speed) * r ** 3 * length / clearance ** 2)
-    lo = np.full_like(w, 1e-6)
-    hi = np.full_like(w, 0.98)
-    ld = length / diameter
-    for _ in range(60):        # vectorised bisection on |F(eps)| = target (monotone)
-        mid = 0.5 * (lo + hi)
-        fr, ft = corrected_force(mid, ld)
-        big = np.hypot(fr, ft) > target
-        hi = np.where(big, mid, hi)
-        lo = np.where(big, lo, mid)
-    eps = 0.5 * (lo + hi)
-    fr, ft = corrected_force(eps, ld)
-    attitude = np.arctan2(ft, -fr)
-    beta = np.arctan2(load[:, 1], load[:, 0])
-    ang = beta + sense * attitude
-    e = eps * clearance
-    return np.stack([e * np.cos(ang), e * np.sin(ang)], axis=1), eps
-
-
-def accelerate(x, gx, history, depth: int = 8, mixing: float = RELAXATION):
-    """One Anderson-accelerated step of the fixed point x = G(x) (Walker & Ni 2011): the next
-    iterate mixes the last ``depth`` iterates to make their residuals G(x) - x smallest."""
-    f = (gx - x).ravel()
-    history.append((x.ravel().copy(), f.copy()))
-    del history[:-(depth + 1)]
-    if len(history) < 2:
-        return x + mixing * (gx - x)
-    xs = np.array([h[0] for h in history])
-    fs = np.array([h[1] for h in history])
-    df = np.diff(fs, axis=0).T
-    dx = np.diff(xs, axis=0).T
-    gamma = np.linalg.lstsq(df, f, rcond=None)[0]
-    step = x.ravel() + mixing * f - (dx + mixing * df) @ gamma
-    return step.reshape(x.shape)
-
-
-@dataclass(frozen=True)
-class MicromotionSolution:
-    result: object                 # LPResult of the coupled solution
-    centred: object                # LPResult with centred gears
-    eccentricity: np.ndarray       # (n, 2, 2) gear-centre offsets [m]
-    eccentricity_ratio: np.ndarray  # (n, 2)
-    min_tip_clearance: np.ndarray  # (2,)
-    iterations: int
-    residual: float
-    converged: bool
-    centred_start: tuple = (None, None)   # frame-0 pressures and load of the centred run
-
-
-def journal_orbits(applied, frame_time, speeds, bearings, viscosity, tol_fraction=1e-4):
-    """Periodic gear-centre offsets [m] (n, 2, 2) over the mesh cycle under the per-bushing
-    loads ``applied`` [N] (n, 2, 2) at the frames, ``frame_time`` [s] apart, gear speeds
-    ``speeds`` [rad/s] (gear 1 counter-clockwise, gear 2 clockwise).
-
-    Every journal moves so that its film, squeeze terms included, balances the load at every
-    instant (:func:`gearpump.bearings.mobility.journal_velocity`; the gear inertia is
-    neglected). The load is linear between frames; the orbit is the periodic solution
-    (Newton shooting from the static equilibrium under the mean load), to ``tol_fraction``
-    of the clearance."""
-    n = applied.shape[0]
-    c = bearings.radial_clearance
-    sense = np.array([1.0, -1.0])
-    speed = np.abs(np.asarray(speeds, dtype=float))
-    ext = np.concatenate([applied, applied[:1]], axis=0)
-
-    def rhs(s, x):                       # x (b, 2 gears, 2) -> dx per frame
-        k = int(s) % n
-        frac = s - int(s)
-        load = (1.0 - frac) * ext[k] + frac * ext[k + 1]
-        b = x.shape[0]
-        vel = journal_velocity(x.reshape(-1, 2), np.broadcast_to(load, x.shape).reshape(-1, 2),
-                               np.tile(speed, b), np.tile(sense, b), bearings.diameter,
-                               bearings.length, c, viscosity)
-        return frame_time * vel.reshape(x.shape)
-
-    start = np.stack([bushing_positions(applied.mean(axis=0)[g][None], speed[g], sense[g],
-                                        bearings.diameter, bearings.length, c, viscosity)[0][0]
-                      for g in (0, 1)])
-    orbit = periodic_orbit(rhs, start, n, perturbation=1e-3 * c, tol=tol_fraction * c)
-    ratio = np.hypot(orbit.states[..., 0], orbit.states[..., 1]) / c
-    if not orbit.converged or np.any(ratio >= 0.979):
-        raise InputError("bearings.radial_clearance", f"{c * 1e6:.4g} um",
-                         "the bushings cannot carry the load: the journal would touch "
-                         "(eccentricity ratio above 0.98 over the mesh cycle); enlarge them or "
-                         "lower the pressure")
-    return orbit.states, ratio
-
-
 def _positions(sol, pair, pump, speeds, viscosity):
     """Gear-centre offsets (n, 2, 2) and bushing eccentricity ratios (n, 2) for the loads of
     an LP solution: the periodic journal orbits under the pressure and mesh forces."""
-    loads = gear_loads(sol, pair, "CM", pump.lp.hydromechanical_efficiency)
-    applied = 0.5 * (loads["force"] + loads["mesh_force"])     # per bushing, two per gear
+    loads = LOAD_METHODS["CM"](load_inputs(sol, pair, pump.lp.hydromechanical_efficiency))
+    applied = bushing_loads(loads["force"], loads["mesh_force"])   # per bushing, two per gear
     frame_time = sol.tables.step / abs(speeds[0])
     return journal_orbits(applied, frame_time, speeds, pump.bearings, viscosity)
 
@@ -158,6 +60,19 @@ def _rms_change(new, old) -> float:
     bushing load passes close to zero its direction, and so the position, swings with small
     load changes; the RMS keeps those few frames from stalling the iteration.)"""
     return float(np.sqrt(np.mean(np.sum((new - old) ** 2, axis=-1))))
+
+
+def _min_tip_clearance(tables, radial_clearance, ecc) -> list[float]:
+    """Smallest tip gap [m] of each gear over the sealed tips of the cycle, with the gear
+    centres at the offsets ``ecc`` (n, 2, 2) [m] (:func:`gearpump.lp.network.tip_gaps`)."""
+    z1 = tables.teeth[0]
+    out = []
+    for g in (0, 1):
+        cols = slice(0, z1) if g == 0 else slice(z1, z1 + tables.teeth[1])
+        sealed = tables.tip_sealed[:, cols] > 0
+        gaps = tip_gaps(radial_clearance[g], ecc[:, g, :][:, None, :], tables.tip_angle[:, cols], g)
+        out.append(float(np.min(np.where(sealed, gaps, np.inf))))
+    return out
 
 
 def _to_grid(values, n_new):
@@ -178,14 +93,12 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
     processes that build the geometry tables when they are not cached (1: none)."""
     from gearpump.fluid.properties import oil_state
     from gearpump.results.lp import LPResult
-    from gearpump.results.micromotion import MicromotionResult
 
     if pump.bearings is None:
         raise InputError("bearings", "<missing>", "the micromotion needs a [bearings] section "
                          "(diameter, length, radial_clearance)")
     t0 = time.perf_counter()
     pair = gear_pair_from_input(pump.gears)
-    brg = pump.bearings
     oil = oil_state(pump.oil, pump.operating.temperature, pump.operating.inlet_pressure)
     omega = pump.operating.speed
     speeds = (omega, omega * pair.teeth[0] / pair.teeth[1])
@@ -224,7 +137,7 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
         if residual < pump.lp.micromotion_tolerance:
             converged = True
             break
-        ecc = accelerate(ecc, new, history)
+        ecc = accelerate(ecc, new, history, mixing=RELAXATION)
         check_time("the micromotion coupling")
     if not converged:
         lp = pump.lp
@@ -236,31 +149,12 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
             f"lp.micromotion_tolerance, or refine kinematics.angular_step")
     sol = solve_lp(pump, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
                    eccentricity=ecc, tables=sol.tables)
-    result = MicromotionResult.from_solution(sol, pump)
-    tables = sol.tables
-    min_gap = []
-    for g in (0, 1):
-        z1 = tables.teeth[0]
-        cols = slice(0, z1) if g == 0 else slice(z1, z1 + tables.teeth[1])
-        sealed = tables.tip_sealed[:, cols] > 0
-        gaps = tip_gaps(pump.casing.radial_clearance[g], ecc[:, g, :][:, None, :],
-                        tables.tip_angle[:, cols], g)
-        min_gap.append(float(np.min(np.where(sealed, gaps, np.inf))))
-    ds = result.dataset
-    ds.attrs["micromotion"] = 1
-    ds.attrs["micromotion_iterations"] = it
-    ds.attrs["micromotion_residual_m"] = residual
-    ds.attrs["micromotion_converged"] = int(converged)
-    ds.attrs["volumetric_efficiency_centred"] = centred.dataset.attrs["volumetric_efficiency"]
-    ds["gear_centre_offset"] = (("theta", "gear", "xy"), ecc,
-                                {"units": "m", "long_name": "gear-centre offset from the bore "
-                                                            "centre, pump frame"})
-    ds["bearing_eccentricity_ratio"] = (("theta", "gear"), ratio, {"units": "1"})
-    ds.attrs["min_tip_clearance_m"] = min_gap
-    ds.attrs["eccentricity_ratio"] = ratio.max(axis=0).tolist()
-    ds.attrs["min_film_thickness_m"] = (brg.radial_clearance * (1 - ratio.max(axis=0))).tolist()
-    ds.attrs["wall_time_s"] = time.perf_counter() - t0
+    min_gap = _min_tip_clearance(sol.tables, pump.casing.radial_clearance, ecc)
+    result = MicromotionResult.from_coupled(
+        sol, pump, centred=centred, offset=ecc, eccentricity_ratio=ratio,
+        min_tip_clearance=min_gap, iterations=it, residual=residual, converged=converged,
+        wall_time=time.perf_counter() - t0)
     return MicromotionSolution(result=result, centred=centred, eccentricity=ecc,
-                             eccentricity_ratio=ratio, min_tip_clearance=np.array(min_gap),
-                             iterations=it, residual=residual, converged=converged,
-                             centred_start=centred_start)
+                               eccentricity_ratio=ratio, min_tip_clearance=np.array(min_gap),
+                               iterations=it, residual=residual, converged=converged,
+                               centred_start=centred_start)
