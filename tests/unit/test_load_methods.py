@@ -140,3 +140,22 @@ def test_no_module_level_caches(module):
             for t in targets:
                 assert not mutable or ast.unparse(t) in CONSTANTS, \
                     f"{module}: module-level container {ast.unparse(t)}"
+
+
+def test_cli_refuses_a_method_out_of_range_and_plots_without_it(capsys, tmp_path, monkeypatch,
+                                                                  cache):
+    """A method outside its range: asked for, one line and exit 2, nothing written; as one
+    of the dashed comparison curves of another method's plot, left out."""
+    from gearpump.cli.main import main
+
+    monkeypatch.setitem(LOAD_METHODS, "PM2", dataclasses.replace(
+        LOAD_METHODS["PM2"], out_of_range=lambda inp: "is out of range here (test)"))
+    base = ["loads", "examples/ch3_table6.toml", "--set", 'kinematics.angular_step="1 deg"']
+    code = main(base + ["--method", "PM2", "--out", str(tmp_path / "pm2.nc")])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert err.startswith('error: method = "PM2": the PM2 load method is out of range')
+    assert not (tmp_path / "pm2.nc").exists()
+    code = main(base + ["--method", "CM", "--plot", str(tmp_path / "cm.png")])
+    assert code == 0, capsys.readouterr().err
+    assert (tmp_path / "cm.png").stat().st_size > 10_000

@@ -26,6 +26,7 @@ def register(subparsers):
 
 def run(args) -> int:
     from gearpump.api import LOAD_METHODS, run_loads, run_lp
+    from gearpump.errors import InputError
 
     pump = checked_outputs_then_pump(args, args.file)
     lp = run_lp(pump, progress=show_progress() and not args.json, workers=all_cores())
@@ -34,7 +35,13 @@ def run(args) -> int:
     if args.out:
         written.append(result.save(args.out))
     if args.plot:
-        others = [run_loads(lp, method=m) for m in LOAD_METHODS if m != args.method]
+        others = []
+        for m in LOAD_METHODS:
+            if m != args.method:
+                try:
+                    others.append(run_loads(lp, method=m))
+                except InputError:      # outside its validity range: left out of the plot
+                    pass
         written.extend(result.plot_files(args.plot, others=tuple(others)))
     d = result.summary()
     if args.json:
