@@ -140,3 +140,36 @@ def test_film_of_the_two_bushings_carries_the_gear_load(cache):
     mean_load = np.hypot(*total.mean(axis=0).T)
     imbalance = np.hypot(*(2 * film + total).mean(axis=0).T)
     assert np.all(imbalance < 0.06 * mean_load)
+
+
+def test_reported_film_and_tip_gaps_follow_the_gear_centre_offsets(coupled):
+    """The reported minimum film of each gear's bushings is the clearance less the largest
+    offset of the gear centre over the cycle (h_min = C - max |e|), within the coupling's
+    tolerance (the film is that of the last orbit, the offsets the converged iterate); the
+    reported smallest tip gap is no smaller than the clearance less that offset."""
+    pump, mm = coupled
+    d = mm.result.to_dict()
+    offset = mm.result.dataset["gear_centre_offset"].values           # (n, 2, 2) [m]
+    largest = np.hypot(offset[..., 0], offset[..., 1]).max(axis=0)
+    c = pump.bearings.radial_clearance
+    np.testing.assert_allclose(d["min_film_thickness_m"], c - largest, rtol=0,
+                               atol=pump.lp.micromotion_tolerance)
+    assert np.all(np.array(d["min_tip_clearance_m"])
+                  >= np.array(pump.casing.radial_clearance) - largest - 1e-12)
+
+
+def test_coupled_solution_equals_the_one_before_the_split(coupled):
+    """Regression check only (the physics is tested above): moving the bushing positions,
+    journal orbits, Anderson step and result record out of studies/micromotion.py (issue 10
+    item 3) left the coupled solution at 1 deg as the code before gave it."""
+    _, mm = coupled
+    x = mm.eccentricity
+    w = np.cos(0.7 * np.arange(x.size)).reshape(x.shape)
+    assert mm.iterations == 4
+    assert mm.residual == pytest.approx(1.704165288176397e-07, rel=1e-9)
+    assert float(x.sum()) == pytest.approx(8.945835817095407e-05, rel=1e-9)
+    assert float((x * w).sum()) == pytest.approx(-2.063370305368337e-06, rel=1e-9)
+    assert mm.result.to_dict()["volumetric_efficiency"] == pytest.approx(0.9980963567441992,
+                                                                         rel=1e-12)
+    np.testing.assert_allclose(mm.min_tip_clearance, [1.3847285158352404e-05,
+                                                      1.3276377735127678e-05], rtol=1e-9)
