@@ -159,3 +159,13 @@ def test_cli_refuses_a_method_out_of_range_and_plots_without_it(capsys, tmp_path
     code = main(base + ["--method", "CM", "--plot", str(tmp_path / "cm.png")])
     assert code == 0, capsys.readouterr().err
     assert (tmp_path / "cm.png").stat().st_size > 10_000
+
+
+def test_lp_does_not_import_loads():
+    """The adapter from the LP solution lives in loads/ (loads may use lp, same layer); lp
+    itself never imports loads, so the LP tables and their cache key stay free of it."""
+    for path in sorted((SRC / "lp").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            assert not any(n.startswith("gearpump.loads") for n in names), path.name
