@@ -57,6 +57,7 @@ PUMP_KEYS: dict[str, str] = {
     "periodic_tolerance": "lp.periodic_tolerance",
     "newton_tolerance": "lp.newton_tolerance",
     "load_orifice_area": "lp.load_orifice_area",
+    "bearing_radial_clearance": "bearings.radial_clearance",
 }
 
 #: names the CLI adds: the run budget is its --max-time
