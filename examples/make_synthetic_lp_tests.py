@@ -37,7 +37,7 @@ def rows():
                 table.append((sample, radial, lateral, rpm, bar))
                 pumps.append(pump_for(pump, radial, lateral, rpm * math.pi / 30, bar * 1e5,
                                       323.15))
-    eta = predict(pumps)
+    eta = predict(pumps, basis="geometric")   # the flow is Q_e = (Q_e / (V_g n)) V_g n
     lines = ["# SYNTHETIC data made by examples/make_synthetic_lp_tests.py with the LP model "
              "(1 deg step) and 0.3 % flow noise: not measurements",
              "sample,radial_clearance_1 [um],radial_clearance_2 [um],lateral_clearance [um],"

@@ -27,8 +27,14 @@ def test_lp_json_contract(capsys, tmp_path):
     for key in REQUIRED_JSON_KEYS:
         assert isinstance(d[key], float), key
     assert 0.9 < d["volumetric_efficiency"] < 1.01
+    # issue 11: eta_v refers to the derived displacement, the flow ratio to the geometric one
     assert d["mean_outlet_flow_m3_s"] == pytest.approx(
-        d["volumetric_efficiency"] * d["theoretical_flow_m3_s"], rel=1e-12)
+        d["flow_ratio_geometric"] * d["theoretical_flow_m3_s"], rel=1e-12)
+    assert d["theoretical_flow_m3_s"] == pytest.approx(
+        d["geometric_displacement_m3_per_rev"] * 3020 / 60, rel=1e-12)
+    assert d["mean_outlet_flow_m3_s"] == pytest.approx(
+        d["volumetric_efficiency"] * d["derived_displacement_m3_per_rev"] * 3020 / 60, rel=1e-12)
+    assert (tmp_path / "lp_budget.png").stat().st_size > 10_000
     assert (tmp_path / "lp.png").stat().st_size > 10_000
     loaded = LPResult.load(tmp_path / "lp.nc")
     assert loaded.to_dict()["volumetric_efficiency"] == d["volumetric_efficiency"]

@@ -97,7 +97,7 @@ def test_a_tighter_periodic_tolerance_takes_more_cycles_to_the_same_state():
     distance = [float(np.max(np.abs(s.pressures - tight.pressures))) / scale
                 for s in (loose, sol)]
     assert distance[0] < 10 * 1e-4 and distance[1] < 10 * settings.periodic_tolerance
-    eta = [summarise(s)["volumetric_efficiency"] for s in (loose, sol, tight)]
+    eta = [summarise(s)["flow_ratio_geometric"] for s in (loose, sol, tight)]
     assert abs(eta[1] - eta[2]) < abs(eta[0] - eta[2]) and abs(eta[1] - eta[2]) < 1e-5
 
 
@@ -109,8 +109,8 @@ def test_grid_sequencing_builds_the_coarse_step_first_and_reaches_the_same_state
     cold_steps = solve(settings, sequencing=True)[1]   # 1 deg is not below 0.75 x 1 deg
     assert cold_steps == [settings.angular_step]
     # two routes to one periodic state: eta_v agrees to the periodic tolerance's order
-    assert summarise(seq)["volumetric_efficiency"] == pytest.approx(
-        summarise(sol)["volumetric_efficiency"], abs=1e-5)
+    assert summarise(seq)["flow_ratio_geometric"] == pytest.approx(
+        summarise(sol)["flow_ratio_geometric"], abs=1e-5)
     assert seq.preprocessing_time > 0.0
 
 
@@ -139,8 +139,8 @@ def test_a_tighter_damping_takes_more_newton_iterations_per_step():
     settings, sol = base()
     damped, _ = solve(dataclasses.replace(settings, damping_fraction=1e-4))
     assert damped.max_newton > sol.max_newton
-    assert summarise(damped)["volumetric_efficiency"] == pytest.approx(
-        summarise(sol)["volumetric_efficiency"], abs=1e-9)
+    assert summarise(damped)["flow_ratio_geometric"] == pytest.approx(
+        summarise(sol)["flow_ratio_geometric"], abs=1e-9)
 
 
 def test_the_sized_load_orifice_delivers_the_asked_pressure():

@@ -19,7 +19,8 @@ def register(subparsers):
     add_pump_arguments(p)
     p.add_argument("--plot", metavar="FILE.png",
                    help="tooth-space pressure vs angle for both gears, and the delivery ripple "
-                        "with its spectrum")
+                        "with its spectrum; the loss budget's bar chart beside it "
+                        "(FILE_budget.png)")
     p.add_argument("--out", metavar="FILE.nc", help="save the result as NetCDF")
     p.add_argument("--micromotion", action="store_true",
                    help="couple the LP model with the gear-centre motion on the journal "

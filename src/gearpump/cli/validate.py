@@ -17,7 +17,9 @@ def register(subparsers):
     add_pump_arguments(p)
     p.add_argument("tests", help="CSV of test results, units in the headers: sample, "
                                  "radial_clearance_1, radial_clearance_2, lateral_clearance, "
-                                 "speed, delta_p, temperature, flow [, torque]")
+                                 "speed, delta_p, temperature, flow [, torque, "
+                                 "volumetric_efficiency, derived_displacement, "
+                                 "efficiency_basis = geometric (default) | derived]")
     p.add_argument("--micromotion", action="store_true", help="couple the gear micromotion")
     p.add_argument("--plot", metavar="FILE.png", help="parity plot (and FILE_conditions.png)")
     p.add_argument("--out", metavar="FILE.nc", help="save the comparison as NetCDF")
@@ -38,7 +40,7 @@ def run(args) -> int:
     d = result.summary()
     if args.json:
         return print_json_with_files(d, written)
-    print(f"{pump.pump.name}: {d['tests']} tests")
+    print(f"{pump.pump.name}: {d['tests']} tests (efficiency basis: {d['efficiency_basis']})")
     print(f"  eta_v error (predicted - measured): mean {d['mean_error'] * 100:+.3f} pp, RMS "
           f"{d['rms_error'] * 100:.3f} pp, max {d['max_abs_error'] * 100:.3f} pp")
     for k, v in d["sensitivity_per_m"].items():

@@ -82,3 +82,25 @@ def read_table(path, columns: dict[str, str], optional: dict[str, str] | None = 
             values.append(v)
         out[name] = np.array(values)
     return out
+
+
+def read_text_column(path, name: str, allowed: tuple[str, ...]) -> list[str] | None:
+    """The values of the text column ``name`` of the table ``path`` (no unit; each one of
+    ``allowed``, case-insensitive), or None when the table has no such column."""
+    path = Path(path)
+    text = path.read_text(encoding="utf-8-sig")
+    numbered = [(n, line) for n, line in enumerate(text.splitlines(), start=1)
+                if line.strip() and not line.lstrip().startswith("#")]
+    rows = list(csv.reader(line for _, line in numbered))
+    names = [(_HEADER.match(c).group(1) if _HEADER.match(c) else c.strip()) for c in rows[0]]
+    if name not in names:
+        return None
+    j = names.index(name)
+    values = []
+    for row, (i, _) in zip(rows[1:], numbered[1:]):
+        raw = row[j].strip().lower() if j < len(row) else ""
+        if raw not in allowed:
+            raise InputError(f"{path.name}: line {i}, {name}", raw or "<missing>",
+                             f"must be one of {', '.join(allowed)}")
+        values.append(raw)
+    return values

@@ -37,9 +37,14 @@ PRESSURE_MATCH = 0.01
 #: the same with the load orifice fixed by the caller (a coupled micromotion iteration) [-]
 PRESSURE_MATCH_GIVEN_LOAD = 0.1
 
-#: an eta_v above SUSPICIOUS_ETA with more than SUSPICIOUS_ETA_ABOVE [Pa] across the pump is
-#: not a result (REAL-PUMPS: drag flow adds a percent or two, at low pressure only)
+#: a flow ratio Q_e/(V_g n) above SUSPICIOUS_ETA with more than SUSPICIOUS_ETA_ABOVE [Pa]
+#: across the pump is not a result (REAL-PUMPS: drag flow adds a percent or two, at low
+#: pressure only); a guard on the geometric ratio, checked before the derived solve
 SUSPICIOUS_ETA, SUSPICIOUS_ETA_ABOVE = 1.05, 5e5
+
+#: eta_v = Q_e/(V_i n) (ISO 4409, derived displacement of ISO 8426) may exceed 1 by at most
+#: this: it is <= 1 by construction wherever leakage grows with the pressure difference [-]
+ETA_V_ROUNDING = 1e-9
 
 #: below this eta_v a missed delivery pressure is the leakage taking the whole flow [-]
 NO_DELIVERY = 0.01
@@ -313,7 +318,7 @@ def accept_solution(sol: LPSolution, settings: LPSolverSettings,
             f"{sol.periodic_change:.3g} (relative) > lp.periodic_tolerance = "
             f"{settings.periodic_tolerance:.3g}; raise lp.max_cycles or lp.periodic_tolerance")
     s = summarise(sol)
-    eta = s["volumetric_efficiency"]
+    eta = s["flow_ratio_geometric"]
     line = s["mean_outlet_pressure_pa"]
     scalars = [eta, line, s["peak_pressure_pa"], s["min_pressure_pa"],
                s["outlet_pressure_ripple_pa"], sol.mass_balance_error]
@@ -341,8 +346,8 @@ def accept_solution(sol: LPSolution, settings: LPSolverSettings,
     if dp_nominal > SUSPICIOUS_ETA_ABOVE and eta > SUSPICIOUS_ETA:
         raise ConvergenceError(
             "kinematics.angular_step", step_deg,
-            f"eta_v = {eta:.4g} at {dp_nominal * bar:.3g} bar above the inlet: the shear drag "
-            "of thin gaps adds a few percent at most; use a finer angular step")
+            f"Q_e/(V_g n) = {eta:.4g} at {dp_nominal * bar:.3g} bar above the inlet: the shear "
+            "drag of thin gaps adds a few percent at most; use a finer angular step")
     if sol.mass_balance_error > settings.mass_balance_promise:
         raise ConvergenceError(
             "lp.newton_tolerance", f"{settings.newton_tolerance:.3g} Pa",
@@ -357,5 +362,19 @@ def accept_solution(sol: LPSolution, settings: LPSolverSettings,
             "operating.inlet_pressure")
 
 
-__all__ = ["COARSE_STEP", "LPProblem", "LPSolution", "LPSolverSettings", "MASS_BALANCE_PROMISE",
-           "accept_solution", "newton_budget", "solve_periodic"]
+def accept_efficiency(eta_v: float, delta_p: float, settings: LPSolverSettings) -> None:
+    """Refuse a volumetric efficiency :math:`\\eta_v = Q_e/(V_i n)` above
+    ``1 + ETA_V_ROUNDING`` at a pressure difference ``delta_p`` > 0 [Pa]: the delivery at a
+    pressure above the inlet exceeds the model's own :math:`\\Delta p \\to 0` delivery,
+    which only an unconverged periodic state can give."""
+    if delta_p > 0.0 and not eta_v <= 1.0 + ETA_V_ROUNDING:
+        raise ConvergenceError(
+            "lp.periodic_tolerance", f"{settings.periodic_tolerance:.3g}",
+            f"eta_v = Q_e/(V_i n) = {eta_v:.12g} > 1 at {delta_p * 1e-5:.4g} bar above the "
+            "inlet: the delivery exceeds the model's own zero-pressure delivery; lower "
+            "lp.periodic_tolerance or lp.newton_tolerance")
+
+
+__all__ = ["COARSE_STEP", "ETA_V_ROUNDING", "LPProblem", "LPSolution", "LPSolverSettings",
+           "MASS_BALANCE_PROMISE", "accept_efficiency", "accept_solution", "newton_budget",
+           "solve_periodic"]

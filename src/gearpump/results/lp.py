@@ -14,6 +14,13 @@ from gearpump.results.protocol import DatasetResult
 REQUIRED_JSON_KEYS = ("volumetric_efficiency", "mean_outlet_flow_m3_s", "theoretical_flow_m3_s",
                       "outlet_pressure_ripple_pa", "mass_balance_error", "wall_time_s")
 
+#: ISO efficiency keys of ``gearpump lp --json`` (issue 11; docs/efficiency.md)
+ISO_JSON_KEYS = ("geometric_displacement_m3_per_rev", "derived_displacement_m3_per_rev",
+                 "flow_ratio_geometric", "volumetric_efficiency_basis", "derived_solve_time_s")
+
+#: NetCDF attribute prefix of the loss budget entries (``leakage_budget_<entry>_m3_s``)
+BUDGET_PREFIX = "leakage_budget_"
+
 
 class LPResult(DatasetResult):
     """Tooth-space pressures, delivery flow and ripple over the periodic mesh cycle.
@@ -29,10 +36,26 @@ class LPResult(DatasetResult):
         self.pump = pump
 
     @classmethod
-    def from_solution(cls, sol, pump) -> LPResult:
-        from gearpump.lp.postprocess import summarise
+    def from_solution(cls, sol, pump, zero=None) -> LPResult:
+        """The result of the periodic solution ``sol`` of ``pump``; ``zero``: the solution of
+        the same pump at :math:`\\Delta p = 0` on the same tables
+        (:func:`gearpump.studies.lp.derived_solution`), which gives the ISO 8426 derived
+        displacement, the volumetric efficiency and the loss budget (docs/efficiency.md).
+        Without it (a caller that has none) the derived displacement is taken as the
+        geometric one and the budget is left out (``volumetric_efficiency_basis``)."""
+        from gearpump.lp.postprocess import BUDGET_ENTRIES, leakage_budget, summarise
 
         s = summarise(sol)
+        q_e = s["mean_outlet_flow_m3_s"]
+        n_rev = sol.speed / (2 * math.pi)
+        budget = {}
+        if zero is not None:
+            q_i = summarise(zero)["mean_outlet_flow_m3_s"]
+            budget = leakage_budget(sol, zero)
+            basis = "derived"
+        else:
+            q_i = s["theoretical_flow_m3_s"]
+            basis = "geometric"
         net, tables = sol.network, sol.tables
         n = tables.n_steps
         z1, z2 = tables.teeth
@@ -55,7 +78,7 @@ class LPResult(DatasetResult):
 
         leak = s["leakage_m3_s"]
         attrs = {
-            "volumetric_efficiency": s["volumetric_efficiency"],
+            "volumetric_efficiency": q_e / q_i,
             "mean_outlet_flow_m3_s": s["mean_outlet_flow_m3_s"],
             "theoretical_flow_m3_s": s["theoretical_flow_m3_s"],
             "outlet_pressure_ripple_pa": s["outlet_pressure_ripple_pa"],
@@ -87,6 +110,15 @@ class LPResult(DatasetResult):
             "teeth": [int(z1), int(z2)],
             "pump": pump.pump.name,
             **{f"leakage_{k}_m3_s": v for k, v in leak.items()},
+            "geometric_displacement_m3_per_rev": sol.displacement,
+            "derived_displacement_m3_per_rev": q_i / n_rev,
+            "flow_ratio_geometric": s["flow_ratio_geometric"],
+            "volumetric_efficiency_basis": basis,
+            "derived_solve_time_s": 0.0,
+            **{f"{BUDGET_PREFIX}{k}_m3_s": budget.get(k, 0.0) for k in BUDGET_ENTRIES
+               if zero is not None},
+            **{f"{BUDGET_PREFIX}{k}_m3_s": v for k, v in budget.items()
+               if k not in BUDGET_ENTRIES},
         }
         ds = xr.Dataset(
             data_vars={
@@ -131,8 +163,16 @@ class LPResult(DatasetResult):
         out = {k: a[k] for k in keys}
         out["converged"] = bool(out["converged"])
         out["cavitating"] = bool(out["cavitating"])
+        for k in ISO_JSON_KEYS:
+            if k in a:      # files written before issue 11 have none of them
+                out[k] = a[k]
         out["leakage_m3_s"] = {k[len("leakage_"):-len("_m3_s")]: a[k] for k in a
-                               if k.startswith("leakage_") and k.endswith("_m3_s")}
+                               if k.startswith("leakage_") and k.endswith("_m3_s")
+                               and not k.startswith(BUDGET_PREFIX)}
+        budget_flows = {k[len(BUDGET_PREFIX):-len("_m3_s")]: a[k] for k in a
+                        if k.startswith(BUDGET_PREFIX) and k.endswith("_m3_s")}
+        if budget_flows:
+            out["leakage_budget_m3_s"] = budget_flows
         out["ripple_harmonics_pa"] = [float(v) for v in self.dataset["ripple_harmonic"].values]
         budget = {k[len("budget_"):]: int(a[k]) for k in a if k.startswith("budget_")}
         if budget:
@@ -146,11 +186,35 @@ class LPResult(DatasetResult):
             out["micromotion_converged"] = bool(a["micromotion_converged"])
         return out
 
+    def budget(self) -> dict:
+        """The loss budget ``leakage_budget_m3_s`` (entry -> m^3/s; empty without one)."""
+        return self.summary().get("leakage_budget_m3_s", {})
+
+    def budget_figure(self):
+        """Bar chart of the loss budget in percent of :math:`V_i n` (docs/efficiency.md)."""
+        from gearpump.plotting import new_figure
+        from gearpump.plotting.budget import plot_budget
+
+        a = self.dataset.attrs
+        fig, ax = new_figure(figsize=(7, 4))
+        q_i = a["derived_displacement_m3_per_rev"] * a["speed_rad_per_s"] / (2 * math.pi)
+        plot_budget(ax, self.budget(), q_i, title=f"{a['pump']}, loss budget")
+        fig.tight_layout()
+        return fig
+
     def plot_files(self, path) -> list:
-        """Write :meth:`plot`'s figure to ``path`` (atomic); returns ``[path]``."""
+        """Write :meth:`plot`'s figure to ``path`` and, with a budget, its bar chart beside
+        it (``<stem>_budget<suffix>``), atomically; returns the paths."""
+        from pathlib import Path
+
         from gearpump.plotting import save_figure
 
-        return [save_figure(self.plot(), path)]
+        written = [save_figure(self.plot(), path)]
+        if self.budget():
+            path = Path(path)
+            written.append(save_figure(self.budget_figure(),
+                                       path.with_name(path.stem + "_budget" + path.suffix)))
+        return written
 
     def _draw(self, ax, **kw) -> None:
         """Outlet-chamber and delivery-line pressure over one mesh cycle."""
@@ -198,7 +262,7 @@ class LPResult(DatasetResult):
 
 def run_summary_lines(result: LPResult) -> list[str]:
     a = result.dataset.attrs
-    return [
+    lines = [
         f"  volumetric efficiency     {a['volumetric_efficiency']:.5f}",
         f"  mean delivery flow        {a['mean_outlet_flow_m3_s'] * 6e4:.5f} L/min "
         f"(theoretical {a['theoretical_flow_m3_s'] * 6e4:.5f})",
@@ -211,6 +275,18 @@ def run_summary_lines(result: LPResult) -> list[str]:
         f"  mass balance error        {a['mass_balance_error']:.1e}",
         f"  wall time                 {a['wall_time_s']:.2f} s",
     ]
+    if "derived_displacement_m3_per_rev" in a:
+        lines[1:1] = [
+            f"  (ISO 4409: Q_e/(V_i n); Q_e/(V_g n) = {a['flow_ratio_geometric']:.5f})",
+            f"  displacement V_g / V_i    {a['geometric_displacement_m3_per_rev'] * 1e6:.5f} / "
+            f"{a['derived_displacement_m3_per_rev'] * 1e6:.5f} cm^3/rev (geometric / derived, "
+            f"{a['derived_solve_time_s']:.2f} s)"]
+    budget = result.budget()
+    if budget:
+        q_i = a["derived_displacement_m3_per_rev"] * a["speed_rad_per_s"] / (2 * math.pi)
+        lines.append("  loss budget [% of V_i n]  " + ", ".join(
+            f"{k} {100 * v / q_i:.3f}" for k, v in budget.items() if v != 0.0))
+    return lines
 
 
-__all__ = ["LPResult", "REQUIRED_JSON_KEYS", "math"]
+__all__ = ["BUDGET_PREFIX", "ISO_JSON_KEYS", "LPResult", "REQUIRED_JSON_KEYS", "math"]

@@ -52,6 +52,7 @@ class ValidationResult(DatasetResult):
             "tests": int(self.dataset.sizes["test"]),
             "mean_error": a["mean_error"], "rms_error": a["rms_error"],
             "max_abs_error": a["max_abs_error"], "correlation": a["correlation"],
+            "efficiency_basis": a.get("efficiency_basis", "geometric"),
             "sensitivity_per_m": {k[len("sensitivity_"):-len("_per_m")]: v for k, v in a.items()
                                   if k.startswith("sensitivity_")},
             "measured_volumetric_efficiency":

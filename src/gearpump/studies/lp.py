@@ -232,14 +232,62 @@ def accept_solution(sol: LPSolution, pump: PumpInput, pressure_match: float | No
     solver.accept_solution(sol, solver_settings(pump), pressure_match)
 
 
+#: derived-displacement solutions kept per (pump less its outlet pressure, table step)
+DERIVED_CACHE_SIZE = 16
+_DERIVED: dict = {}
+
+
+def zero_pressure_pump(pump: PumpInput) -> PumpInput:
+    """``pump`` with its outlet pressure set to its inlet pressure (the ISO 8426 point)."""
+    op = pump.operating
+    return pump.model_copy(update={"operating": op.model_copy(
+        update={"outlet_pressure": op.inlet_pressure})})
+
+
+def derived_solution(pump: PumpInput, tables: CycleTables) -> tuple[LPSolution, float]:
+    r"""The periodic LP solution of ``pump`` at :math:`\Delta p = 0` (outlet = inlet
+    pressure, prescribed delivery pressure, centred gears) on the operating run's ``tables``,
+    and its wall time [s] (0 when cached).
+
+    Its mean delivery is the model's own ISO 8426 derived flow: :math:`V_i = 2\pi\bar
+    Q_e(0)/\omega` (docs/efficiency.md). It starts from the uniform field at the inlet
+    pressure (:func:`_initial_pressures` with outlet = inlet), the periodic state but for
+    the trapped-volume peaks, so it takes a few cycles.
+    Kept per (pump less its outlet pressure): a pressure sweep at one speed solves it once.
+    """
+    zero = zero_pressure_pump(pump)
+    key = (zero.model_dump_json(), tables.step, tables.n_steps)
+    if key in _DERIVED:
+        return _DERIVED[key], 0.0
+    t0 = time.perf_counter()
+    sol = solve_lp(zero, tables=tables, sequencing=False)   # starts uniform at p_in
+    if len(_DERIVED) >= DERIVED_CACHE_SIZE:
+        _DERIVED.pop(next(iter(_DERIVED)))
+    _DERIVED[key] = sol
+    return sol, time.perf_counter() - t0
+
+
+def lp_result(sol: LPSolution, pump: PumpInput, cls=None):
+    r""":class:`~gearpump.results.lp.LPResult` of ``sol`` with its ISO 8426 derived
+    displacement and loss budget (one extra solve at :math:`\Delta p = 0`, cached), after
+    the check :math:`\eta_v \le 1 + 10^{-9}` (:func:`gearpump.lp.solver.accept_efficiency`);
+    ``cls``: the result class (default :class:`~gearpump.results.lp.LPResult`)."""
+    from gearpump.results.lp import LPResult
+
+    zero, t_zero = derived_solution(pump, sol.tables)
+    result = (cls or LPResult).from_solution(sol, pump, zero=zero)
+    result.dataset.attrs["derived_solve_time_s"] = t_zero
+    solver.accept_efficiency(result.dataset.attrs["volumetric_efficiency"],
+                             sol.outlet_pressure - sol.inlet_pressure, solver_settings(pump))
+    return result
+
+
 def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True, workers: int = 1):
     """The LP model at the pump file's operating point, as an
     :class:`~gearpump.results.lp.LPResult`. Refuses to return a result that is not finite."""
-    from gearpump.results.lp import LPResult
-
     t0 = time.perf_counter()
     sol = solve_lp(pump, progress=progress, use_cache=use_cache, workers=workers)
-    result = LPResult.from_solution(sol, pump)
+    result = lp_result(sol, pump)
     result.dataset.attrs["wall_time_s"] = time.perf_counter() - t0
     for name, value in lp_budget(pump, sol.tables.n_steps).items():
         result.dataset.attrs[f"budget_{name}"] = value
@@ -254,5 +302,6 @@ def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True, work
 __all__ = ["COARSE_STEP", "DEFAULT_VOLUME_RATIO", "MASS_BALANCE_PROMISE", "MAX_GAP_RATIO",
            "NEWTON_ATTEMPTS", "NEWTON_LATER", "NEWTON_START", "NO_DELIVERY", "PRESSURE_MATCH",
            "PRESSURE_MATCH_GIVEN_LOAD", "SUSPICIOUS_ETA", "SUSPICIOUS_ETA_ABOVE", "LPProblem",
-           "LPSolution", "LPSolverSettings", "accept_solution", "check_lp_inputs", "lp_budget",
-           "lp_problem", "relief_groove_polygons", "run_lp", "solve_lp", "solver_settings"]
+           "LPSolution", "LPSolverSettings", "accept_solution", "check_lp_inputs",
+           "derived_solution", "lp_budget", "lp_problem", "lp_result", "relief_groove_polygons",
+           "run_lp", "solve_lp", "solver_settings", "zero_pressure_pump"]

@@ -45,7 +45,7 @@ from gearpump.lp.loads import gear_loads
 from gearpump.lp.network import tip_gaps
 from gearpump.numerics.periodic_orbit import periodic_orbit
 from gearpump.studies.geometry import gear_pair_from_input
-from gearpump.studies.lp import solve_lp
+from gearpump.studies.lp import lp_result, solve_lp
 
 #: under-relaxation of the gear-centre positions between coupled iterations
 RELAXATION = 0.3
@@ -177,7 +177,6 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
     grid first (cheap), then on the fine grid from the interpolated positions. ``workers``:
     processes that build the geometry tables when they are not cached (1: none)."""
     from gearpump.fluid.properties import oil_state
-    from gearpump.results.lp import LPResult
     from gearpump.results.micromotion import MicromotionResult
 
     if pump.bearings is None:
@@ -207,7 +206,7 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
     else:
         sol = solve_lp(pump, progress=progress, use_cache=use_cache, workers=workers)
         ecc = np.zeros((sol.tables.n_steps, 2, 2))
-    centred = LPResult.from_solution(sol, pump)
+    centred = lp_result(sol, pump)
     centred_start = (sol.pressures[0].copy(), sol.load_k)
     history: list = []
     # the coupled loop runs the LP to 10x its periodic tolerance; the final state to the full one
@@ -236,7 +235,7 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
             f"lp.micromotion_tolerance, or refine kinematics.angular_step")
     sol = solve_lp(pump, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
                    eccentricity=ecc, tables=sol.tables)
-    result = MicromotionResult.from_solution(sol, pump)
+    result = lp_result(sol, pump, cls=MicromotionResult)
     tables = sol.tables
     min_gap = []
     for g in (0, 1):

@@ -2,14 +2,21 @@
 pumps, each with its measured clearances, tested at several speeds and pressures.
 
 Each row of the test table is simulated with its own clearances and operating point; the
-predicted volumetric efficiency is compared with the measured one,
-:math:`\\eta_v = Q/(D\\,n)`. The rows run on the processes the caller gives (the CLI: every
-core), and a sensitivity study gives :math:`\\partial\\eta_v/\\partial c` for each clearance
-by central differences at the pump file's nominal clearances.
+predicted volumetric efficiency is compared with the measured one on the same definition
+(docs/efficiency.md §4): with ``efficiency_basis`` = ``geometric`` (the default) both are
+:math:`Q_e/(V_g n)`, the flow ratio to the ISO 5598 geometric displacement of the pump file's
+gears; with ``derived`` both are :math:`\\eta_v = Q_e/(V_i n)` (ISO 4409), the measured one on
+the test's own ISO 8426 derived displacement (column ``derived_displacement``) or as given
+(column ``volumetric_efficiency``), the predicted one on the model's. The rows run on the
+processes the caller gives (the CLI: every core), and a sensitivity study gives
+:math:`\\partial\\eta_v/\\partial c` for each clearance by central differences at the pump
+file's nominal clearances, on the table's basis.
 
 Table columns (units in the headers, :mod:`gearpump.config.tables`): ``sample``,
 ``radial_clearance_1``, ``radial_clearance_2``, ``lateral_clearance``, ``speed``,
-``delta_p``, ``temperature``, ``flow``, optional ``torque``.
+``delta_p``, ``temperature``, ``flow``, optional ``torque``, ``volumetric_efficiency``
+(measured, on the row's basis), ``derived_displacement`` (measured, ISO 8426) and the text
+column ``efficiency_basis`` (``geometric`` | ``derived``, per row).
 """
 
 from __future__ import annotations
@@ -28,14 +35,43 @@ from gearpump.studies.geometry import gear_pair_from_input
 COLUMNS = {"sample": "1", "radial_clearance_1": "m", "radial_clearance_2": "m",
            "lateral_clearance": "m", "speed": "rad/s", "delta_p": "Pa", "temperature": "K",
            "flow": "m^3/s"}
-OPTIONAL = {"torque": "N*m"}
+OPTIONAL = {"torque": "N*m", "volumetric_efficiency": "1", "derived_displacement": "m^3/rev"}
+
+#: definitions the measured efficiency may use (text column ``efficiency_basis``); the first
+#: is the default of a table without the column (the tables before issue 11: Q / (V_g n))
+EFFICIENCY_BASES = ("geometric", "derived")
 
 #: clearance step of the sensitivity study [m]
 SENSITIVITY_STEP = 2e-6
 
 
 def read_tests(path) -> dict:
-    return read_table(path, COLUMNS, OPTIONAL)
+    """The table's numeric columns [SI], plus ``efficiency_basis``: one basis per row."""
+    from gearpump.config.tables import read_text_column
+
+    table = read_table(path, COLUMNS, OPTIONAL)
+    basis = read_text_column(path, "efficiency_basis", EFFICIENCY_BASES)
+    table["efficiency_basis"] = np.array(basis or [EFFICIENCY_BASES[0]] * len(table["flow"]))
+    return table
+
+
+def measured_efficiency(table, displacement: float, path="tests") -> np.ndarray:
+    """Measured efficiency of each row on its own basis [-]: the ``volumetric_efficiency``
+    column when given, else :math:`Q/(V n)` with :math:`V` the geometric ``displacement``
+    [m^3/rev] (basis ``geometric``) or the row's ``derived_displacement`` (``derived``)."""
+    from pathlib import Path
+
+    n_rev = table["speed"] / (2 * math.pi)
+    derived = table["efficiency_basis"] == "derived"
+    if "volumetric_efficiency" in table:
+        return np.asarray(table["volumetric_efficiency"], dtype=float)
+    if derived.any() and "derived_displacement" not in table:
+        row = int(np.argmax(derived)) + 1
+        raise InputError(f"{Path(path).name}: data row {row}, efficiency_basis", "derived",
+                         "needs a volumetric_efficiency or a derived_displacement column "
+                         "(the test's ISO 8426 derived displacement)")
+    v = np.where(derived, table.get("derived_displacement", displacement), displacement)
+    return table["flow"] / (v * n_rev)
 
 
 def pump_for(pump: PumpInput, radial, lateral, speed, delta_p, temperature) -> PumpInput:
@@ -83,13 +119,22 @@ def _eta(job):
         from gearpump.studies.lp import run_lp
 
         d = run_lp(pump, workers=workers).to_dict()
-    return d["volumetric_efficiency"]
+    return d["volumetric_efficiency"], d["flow_ratio_geometric"]
 
 
-def predict(pumps, micromotion: bool = False, workers: int = 1, progress: bool = False):
-    """Predicted eta_v of each pump, the rows spread over ``workers`` processes (1: in turn, in
-    this process; a single row gets the workers for its table build instead); the workers
-    die with this process (:mod:`gearpump.parallel`)."""
+def predict(pumps, micromotion: bool = False, workers: int = 1, progress: bool = False,
+            basis: str | None = "derived"):
+    """Predicted efficiency of each pump on ``basis`` (``derived``: eta_v = Q_e/(V_i n);
+    ``geometric``: Q_e/(V_g n); None: both, shape (N, 2) in that order), the rows spread over
+    ``workers`` processes (1: in turn, in this process; a single row gets the workers for its
+    table build instead); the workers die with this process (:mod:`gearpump.parallel`)."""
+    both = _predict_both(pumps, micromotion, workers, progress)
+    if basis is None:
+        return both
+    return both[:, EFFICIENCY_BASES[::-1].index(basis)]
+
+
+def _predict_both(pumps, micromotion, workers, progress):
     from gearpump.lp.cache import check_cache_usable
     from gearpump.parallel import map_in_processes
 
@@ -111,7 +156,7 @@ def run_validation(pump: PumpInput, path, micromotion: bool = False, progress: b
 
     t = read_tests(path)
     disp = displacement_closed_form(gear_pair_from_input(pump.gears))
-    measured = t["flow"] / (disp * t["speed"] / (2 * math.pi))
+    measured = measured_efficiency(t, disp, path)
     pumps = pumps_for_rows(pump, t, path)
     # sensitivity at the nominal clearances, mean speed of the table, largest pressure
     nominal = pump_for(pump, pump.casing.radial_clearance, pump.casing.lateral_clearance,
@@ -123,9 +168,17 @@ def run_validation(pump: PumpInput, path, micromotion: bool = False, progress: b
     for dr1, dr2, dl in ((h, 0, 0), (-h, 0, 0), (0, h, 0), (0, -h, 0), (0, 0, h), (0, 0, -h)):
         variants.append(replace_si(nominal, {"casing.radial_clearance": (r0[0] + dr1, r0[1] + dr2),
                                              "casing.lateral_clearance": l0 + dl}))
-    eta = predict(pumps + variants, micromotion, workers, progress)
-    predicted, sens = eta[:len(pumps)], eta[len(pumps):]
+    both = predict(pumps + variants, micromotion, workers, progress, basis=None)
+    derived = t["efficiency_basis"] == "derived"
+    predicted = np.where(derived, both[:len(pumps), 0], both[:len(pumps), 1])
+    # the sensitivity on the table's basis (the ISO eta_v for a table that mixes them)
+    basis = t["efficiency_basis"][0] if len(set(t["efficiency_basis"])) == 1 else "mixed"
+    sens = both[len(pumps):, 1 if basis == "geometric" else 0]
     sensitivity = {"radial_clearance_1": (sens[0] - sens[1]) / (2 * h),
                    "radial_clearance_2": (sens[2] - sens[3]) / (2 * h),
                    "lateral_clearance": (sens[4] - sens[5]) / (2 * h)}
-    return ValidationResult.build(t, measured, predicted, sensitivity, pump, micromotion)
+    result = ValidationResult.build(t, measured, predicted, sensitivity, pump, micromotion)
+    result.dataset.attrs["efficiency_basis"] = basis
+    result.dataset["efficiency_basis"] = ("test", t["efficiency_basis"].astype(str),
+                                          {"long_name": "definition of both efficiencies"})
+    return result
