@@ -179,10 +179,12 @@ def delivery_terms(sol) -> dict:
     and its drag part :math:`q_0`; the lateral gap at the sealed-arc cut or across the mesh;
     mesh throats; drains by kind name; ports and grooves of a space in the mesh zone open to
     the other side: trapping). The storage term :math:`-\sum F_q` is the kinematic
-    displacement of the spaces in :math:`H` plus their compression (:math:`F_q = \dot m_q/\rho
-    - \dot V_q`, mass against volume): it goes to ``trapping`` for a space past the first
-    outlet opening of its gear that is closed to the outlet (the trapped volume), else to
-    ``compression``. Returns the cycle means, entry -> m^3/s, plus ``delivery``.
+    displacement of the spaces in :math:`H` less their compression (:math:`F_q \approx
+    \dot m_q/\rho = \dot V_q + V_q\dot p_q/K`, mass against volume): a space between the cut
+    and the first outlet opening of its gear, and the chambers, go to ``compression`` (the
+    pre-compression along the sealed arc); a space from that opening on, through the mesh to
+    the line of centres, goes to ``trapping`` (the squeeze, the trapped volume and the
+    re-expansion of the oil it carries back). Returns the cycle means, entry -> m^3/s, plus ``delivery``.
     """
     net = sol.network
     n = sol.tables.n_steps
@@ -262,7 +264,7 @@ def delivery_terms(sol) -> dict:
         ang = np.tile(phi[:, labels], (1, net.n_slices))
         opened = open_out[:, nodes] & (ang > CUT_ANGLE)
         first = float(ang[opened].min()) if opened.any() else 2 * math.pi
-        trapped[:, nodes] = (ang >= first) & ~open_out[:, nodes]
+        trapped[:, nodes] = ang >= first
     storage = -np.where(in_h, inflow, 0.0)
     add("trapping", np.where(trapped, storage, 0.0).sum(axis=1))
     add("compression", np.where(trapped, 0.0, storage).sum(axis=1))
