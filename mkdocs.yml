@@ -64,6 +64,7 @@ nav:
       - Dynamics: dynamics.md
       - Oil properties and flow laws: fluid.md
       - Lumped-parameter fluid model: lp-model.md
+      - Volumetric efficiency and loss budget: efficiency.md
       - Journal bearings: bearings.md
       - Pressure loads: loads.md
       - Micromotion and validation: micromotion.md

@@ -202,3 +202,61 @@ def test_zero_pressure_flow_ratio_against_the_drag_layers():
         full += 0.5 * bhu
     ratio = summarise(zero)["flow_ratio_geometric"] - 1.0
     assert openings / q_th - 5e-3 < ratio < full / q_th + 1e-3
+
+
+# ------------------------------------------------------------------ validate's two bases
+
+def _table(tmp_path, name, header, rows):
+    path = tmp_path / name
+    path.write_text(header + "\n" + "\n".join(rows) + "\n")
+    return path
+
+
+HEADER = ("sample,radial_clearance_1 [um],radial_clearance_2 [um],lateral_clearance [um],"
+          "speed [rpm],delta_p [bar],temperature [degC],flow [L/min]")
+
+
+def test_validate_compares_each_row_on_its_own_basis(tmp_path):
+    """Rows 'measured' as the model's own numbers on either basis give zero error; the
+    same numbers read on the other basis differ by eta_v - Q_e/(V_g n)."""
+    from gearpump.errors import InputError
+    from gearpump.studies.validation import run_validation
+
+    pump = load_pump_file(EXAMPLE, [COARSE])
+    d10 = point(gauge(10.0))[0].summary()
+    d28 = point(gauge(28.0))[0].summary()
+    flow = [d["mean_outlet_flow_m3_s"] * 6e4 for d in (d10, d28)]
+    rows = [f"1,20,20,10,3020,10,50,{flow[0]!r},{d10['volumetric_efficiency']!r},derived",
+            f"1,20,20,10,3020,28,50,{flow[1]!r},{d28['flow_ratio_geometric']!r},geometric"]
+    mixed = _table(tmp_path, "mixed.csv", HEADER + ",volumetric_efficiency [-],efficiency_basis",
+                   rows)
+    v = run_validation(pump, mixed).summary()
+    assert v["efficiency_basis"] == "mixed"
+    assert v["max_abs_error"] < 1e-9
+    # the derived basis from the test's own derived displacement and its flow
+    v_i = d10["derived_displacement_m3_per_rev"] * 1e6
+    rows = [f"1,20,20,10,3020,{bar},50,{q!r},{v_i!r},derived" for bar, q in zip((10, 28), flow)]
+    own = _table(tmp_path, "own.csv", HEADER + ",derived_displacement [cm^3/rev],efficiency_basis",
+                 rows)
+    v = run_validation(pump, own).summary()
+    assert v["efficiency_basis"] == "derived" and v["max_abs_error"] < 1e-9
+    # the old layout: the geometric basis, Q / (V_g n) on both sides
+    rows = [f"1,20,20,10,3020,{bar},50,{q!r}" for bar, q in zip((10, 28), flow)]
+    old = run_validation(pump, _table(tmp_path, "old.csv", HEADER, rows)).summary()
+    assert old["efficiency_basis"] == "geometric" and old["max_abs_error"] < 1e-9
+    assert old["measured_volumetric_efficiency"][0] == pytest.approx(
+        d10["flow_ratio_geometric"], rel=1e-12)
+    # read on the wrong basis, the same flows differ by the two definitions' gap
+    rows = [f"1,20,20,10,3020,{bar},50,{q!r},{v_i!r},geometric"
+            for bar, q in zip((10, 28), flow)]
+    swapped = run_validation(pump, _table(tmp_path, "swap.csv", HEADER
+                                          + ",derived_displacement [cm^3/rev],efficiency_basis",
+                                          rows)).summary()
+    assert swapped["max_abs_error"] < 1e-9       # the column says geometric: V_g is used
+    with pytest.raises(InputError, match="derived_displacement"):
+        run_validation(pump, _table(tmp_path, "bad.csv", HEADER + ",efficiency_basis",
+                                    [r + ",derived" for r in rows_plain(flow)]))
+
+
+def rows_plain(flow):
+    return [f"1,20,20,10,3020,{bar},50,{q!r}" for bar, q in zip((10, 28), flow)]
