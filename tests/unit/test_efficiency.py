@@ -152,6 +152,25 @@ def test_tip_drag_across_the_surface_is_the_couette_flux():
         0.0, abs=1e-12 * abs(expected))
 
 
+def test_lateral_and_tip_losses_are_in_the_ratio_of_their_conductances():
+    """Across the same tooth at the cut both gaps see the same pressure difference and the
+    same Barus factor, so lateral / tip Poiseuille loss = [2 (r_a - r_f) h_l^3 / s_mid] /
+    [b h_r^3 / s_a] (thesis Eqn 30 per gap; both gears alike on this pump). Catches a
+    misfiled path as well as a wrong conductance."""
+    result, _, _, pump = point()
+    pair = gear_pair_from_input(pump.gears)
+    budget = result.summary()["leakage_budget_m3_s"]
+    g = 0
+    ra, rf = pair.tip_radius[g], pair.root_radius[g]
+    s_a = 2 * ra * float(pair.half_thickness_angle(g, ra))
+    r_mid = 0.5 * (ra + rf)
+    s_mid = 2 * r_mid * float(pair.half_thickness_angle(g, r_mid))
+    h_r, h_l = pump.casing.radial_clearance[g], pump.casing.lateral_clearance
+    expected = (2 * (ra - rf) * h_l ** 3 / s_mid) / (pair.facewidth * h_r ** 3 / s_a)
+    assert budget["lateral_tooth_to_tooth"] / budget["tip_poiseuille"] == pytest.approx(
+        expected, rel=0.02)
+
+
 def test_derived_displacement_is_the_zero_pressure_intercept():
     """V_i n against 2 Q(1 bar) - Q(2 bar) from two separate operating runs."""
     q1 = point(gauge(1.0))[0].summary()
