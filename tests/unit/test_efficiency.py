@@ -279,3 +279,20 @@ def test_validate_compares_each_row_on_its_own_basis(tmp_path):
 
 def rows_plain(flow):
     return [f"1,20,20,10,3020,{bar},50,{q!r}" for bar, q in zip((10, 28), flow)]
+
+
+def test_an_efficiency_above_one_is_refused():
+    """accept_efficiency: eta_v > 1 + 1e-9 at dp > 0 is refused naming the periodic
+    tolerance; at dp = 0 (the derived point itself) eta_v = 1 is the definition."""
+    from gearpump.errors import ConvergenceError
+    from gearpump.lp.solver import accept_efficiency
+    from gearpump.studies.lp import solver_settings
+
+    settings = solver_settings(load_pump_file(EXAMPLE, [COARSE]))
+    accept_efficiency(1.0 + 0.5e-9, 1e5, settings)
+    accept_efficiency(1.0 + 1e-3, 0.0, settings)
+    with pytest.raises(ConvergenceError) as info:
+        accept_efficiency(1.0 + 2e-9, 1e5, settings)
+    assert info.value.key == "lp.periodic_tolerance"
+    with pytest.raises(ConvergenceError):
+        accept_efficiency(float("nan"), 1e5, settings)
