@@ -267,8 +267,16 @@ def _check_lp(case, d) -> list[str]:
         if abs(delivered - asked_out) > 0.05 * (asked_out - asked_in):
             p.append(f"delivers {delivered / 1e5:.4g} bar mean outlet pressure, "
                      f"{asked_out / 1e5:.4g} bar asked")
-    if not _close(d["mean_outlet_flow_m3_s"], eta * d["theoretical_flow_m3_s"], 1e-9):
-        p.append("mean outlet flow != volumetric efficiency x theoretical flow")
+    # issue 11: eta_v = Q_e/(V_i n) (ISO 4409, <= 1); Q_e/(V_g n) is flow_ratio_geometric
+    ratio = d.get("flow_ratio_geometric", eta)
+    if not _close(d["mean_outlet_flow_m3_s"], ratio * d["theoretical_flow_m3_s"], 1e-9):
+        p.append("mean outlet flow != flow ratio x theoretical flow")
+    if "derived_displacement_m3_per_rev" in d:
+        if not eta <= 1.0 + 1e-9:
+            p.append(f"volumetric efficiency {eta:.12g} > 1 (derived displacement)")
+        v_ratio = d["derived_displacement_m3_per_rev"] / d["geometric_displacement_m3_per_rev"]
+        if not _close(ratio, eta * v_ratio, 1e-9):
+            p.append("flow ratio != volumetric efficiency x V_i / V_g")
     speed = case.asked.get("speed")
     if speed:
         q_th = d["displacement_m3_per_rev"] * speed / (2 * math.pi)

@@ -20,7 +20,7 @@ CH2_PUMP = str(EXAMPLES / "ch2_table1.toml")
 DRAG_TESTS = str(EXAMPLES / "drag_tests_synthetic.csv")
 COARSE = 'kinematics.angular_step="1 deg"'
 #: summary keys that are measured times, not results
-TIMINGS = ("wall_time_s", "preprocessing_time_s")
+TIMINGS = ("wall_time_s", "preprocessing_time_s", "derived_solve_time_s")
 
 
 def cli_json(capsys, *argv) -> dict:
