@@ -169,7 +169,7 @@ def test_coupled_solution_equals_the_one_before_the_split(coupled):
     assert mm.residual == pytest.approx(1.704165288176397e-07, rel=1e-9)
     assert float(x.sum()) == pytest.approx(8.945835817095407e-05, rel=1e-9)
     assert float((x * w).sum()) == pytest.approx(-2.063370305368337e-06, rel=1e-9)
-    assert mm.result.to_dict()["volumetric_efficiency"] == pytest.approx(0.9980963567441992,
+    assert mm.result.to_dict()["flow_ratio_geometric"] == pytest.approx(0.9980963567441992,
                                                                          rel=1e-12)
     np.testing.assert_allclose(mm.min_tip_clearance, [1.3847285158352404e-05,
                                                       1.3276377735127678e-05], rtol=1e-9)

@@ -33,10 +33,10 @@ class MicromotionResult(LPResult):
     """
 
     @classmethod
-    def from_coupled(cls, sol, pump, *, centred: LPResult, offset, eccentricity_ratio,
+    def from_coupled(cls, sol, pump, *, zero=None, centred: LPResult, offset, eccentricity_ratio,
                      min_tip_clearance, iterations: int, residual: float, converged: bool,
                      wall_time: float) -> MicromotionResult:
-        """Build the result of the coupled LP solution ``sol`` of ``pump``.
+        r"""Build the result of the coupled LP solution ``sol`` of ``pump``.
 
         Parameters
         ----------
@@ -44,6 +44,9 @@ class MicromotionResult(LPResult):
             The coupled periodic solution.
         pump : PumpInput
             The pump (SI).
+        zero : object, optional
+            The solution at :math:`\Delta p = 0` with centred gears (the ISO 8426 derived
+            displacement and the loss budget; :meth:`LPResult.from_solution`).
         centred : LPResult
             The LP result with centred gears (its volumetric efficiency is kept).
         offset : numpy.ndarray
@@ -66,7 +69,7 @@ class MicromotionResult(LPResult):
         MicromotionResult
             The LP dataset with the micromotion variables and attributes.
         """
-        result = cls.from_solution(sol, pump)
+        result = cls.from_solution(sol, pump, zero=zero)
         ratio = np.asarray(eccentricity_ratio)
         ds = result.dataset
         ds.attrs["micromotion"] = 1

@@ -37,10 +37,11 @@ from gearpump.loads.inputs import load_inputs
 from gearpump.loads.mesh_force import bushing_loads
 from gearpump.loads.pressure_methods import LOAD_METHODS
 from gearpump.lp.network import tip_gaps
+from gearpump.lp.solver import accept_efficiency
 from gearpump.numerics.anderson import accelerate
 from gearpump.results.micromotion import MicromotionResult, MicromotionSolution
 from gearpump.studies.geometry import gear_pair_from_input
-from gearpump.studies.lp import solve_lp
+from gearpump.studies.lp import derived_solution, lp_result, solve_lp, solver_settings
 
 #: under-relaxation of the gear-centre positions between coupled iterations
 RELAXATION = 0.3
@@ -92,7 +93,6 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
     grid first (cheap), then on the fine grid from the interpolated positions. ``workers``:
     processes that build the geometry tables when they are not cached (1: none)."""
     from gearpump.fluid.properties import oil_state
-    from gearpump.results.lp import LPResult
 
     if pump.bearings is None:
         raise InputError("bearings", "<missing>", "the micromotion needs a [bearings] section "
@@ -120,7 +120,7 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
     else:
         sol = solve_lp(pump, progress=progress, use_cache=use_cache, workers=workers)
         ecc = np.zeros((sol.tables.n_steps, 2, 2))
-    centred = LPResult.from_solution(sol, pump)
+    centred = lp_result(sol, pump)
     centred_start = (sol.pressures[0].copy(), sol.load_k)
     history: list = []
     # the coupled loop runs the LP to 10x its periodic tolerance; the final state to the full one
@@ -150,10 +150,14 @@ def run_micromotion(pump: PumpInput, progress: bool = False,
     sol = solve_lp(pump, initial=sol.pressures[0].copy(), initial_load=sol.load_k,
                    eccentricity=ecc, tables=sol.tables)
     min_gap = _min_tip_clearance(sol.tables, pump.casing.radial_clearance, ecc)
+    zero, t_zero = derived_solution(pump, sol.tables)     # centred gears, as in docs/efficiency
     result = MicromotionResult.from_coupled(
-        sol, pump, centred=centred, offset=ecc, eccentricity_ratio=ratio,
+        sol, pump, zero=zero, centred=centred, offset=ecc, eccentricity_ratio=ratio,
         min_tip_clearance=min_gap, iterations=it, residual=residual, converged=converged,
         wall_time=time.perf_counter() - t0)
+    result.dataset.attrs["derived_solve_time_s"] = t_zero
+    accept_efficiency(result.dataset.attrs["volumetric_efficiency"],
+                      sol.outlet_pressure - sol.inlet_pressure, solver_settings(pump))
     return MicromotionSolution(result=result, centred=centred, eccentricity=ecc,
                                eccentricity_ratio=ratio, min_tip_clearance=np.array(min_gap),
                                iterations=it, residual=residual, converged=converged,
