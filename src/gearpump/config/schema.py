@@ -145,6 +145,10 @@ class GearsInput(_Section):
         None, description="Operating centre distance a [m]; default from backlash.")
     backlash: _NonNegativeLength | None = Field(
         None, description="Normal backlash j_bn [m]; >= 0; default 0 (tight mesh).")
+    shaft_diameter: _PositiveLength | None = Field(
+        None, description="Diameter of the shaft / bushing bore at the gear faces [m]; > 0 and "
+                          "below the root diameter; default bearings.diameter (no drain paths "
+                          "without either).")
 
 
 class ReliefGroovesInput(_Section):
@@ -260,6 +264,24 @@ class CasingInput(_Section):
         None, description="Relief grooves around the mesh; none by default.")
     lateral_grooves: tuple[LateralGrooveInput, ...] = Field(
         (), description="Grooves along the bores on the lateral plates; none by default.")
+    drain: Literal["inlet", "external"] = Field(
+        "inlet", description='Where the shaft bores and the bushings drain: "inlet" (the '
+                             'inlet port, the default) or "external" (a drain line at '
+                             "drain_pressure).")
+    drain_pressure: Annotated[float, _quantity("Pa"),
+                              _within(0.0, MAX_PRESSURE, high_inclusive=True, unit="Pa",
+                                      display_unit="bar")] | None = Field(
+        None, description='External drain pressure, absolute [Pa]; in (0, 2000] bar; required '
+                          'with drain = "external", not allowed otherwise.')
+
+    @model_validator(mode="after")
+    def _drain_pressure_with_external_drain(self) -> "CasingInput":
+        if self.drain == "external" and self.drain_pressure is None:
+            raise RuleViolation('required with drain = "external"', "drain_pressure")
+        if self.drain == "inlet" and self.drain_pressure is not None:
+            raise RuleViolation('only allowed with drain = "external" (the inlet drain is at '
+                                "the inlet pressure)", "drain_pressure")
+        return self
 
 
 class OilInput(_Section):
@@ -453,7 +475,32 @@ class PumpInput(_Section):
             if groove.depth > depth_cap:
                 _relative_rule(groove.depth, module, 0.0, GROOVE_DEPTH_PER_MODULE, "casing",
                                "lateral_grooves", i, "depth")
+        _shaft_inside_the_roots(self)
         return self
+
+
+def nominal_root_radii(gears: GearsInput) -> tuple[float, float]:
+    """Nominal root radii [m], :math:`r_f = m_t z/2 + (x - h_f^*)\\,m_n` (ISO 21771)."""
+    m_t = gears.normal_module / math.cos(gears.helix_angle)
+    return tuple(0.5 * m_t * z + (x - gears.dedendum_coefficient) * gears.normal_module
+                 for z, x in zip(gears.teeth, gears.profile_shift))
+
+
+def _shaft_inside_the_roots(pump: "PumpInput") -> None:
+    """The shaft bore (the inner edge of the face-to-drain path) lies inside both root
+    circles: the face path runs radially from the root circle r_f to the bore r_s < r_f."""
+    if pump.gears.shaft_diameter is not None:
+        value, path = pump.gears.shaft_diameter, ("gears", "shaft_diameter")
+        what = ""
+    elif pump.bearings is not None:
+        value, path = pump.bearings.diameter, ("bearings", "diameter")
+        what = " (it is the shaft diameter when gears.shaft_diameter is not given)"
+    else:
+        return
+    limit = 2.0 * min(nominal_root_radii(pump.gears))
+    if not value < limit:
+        raise RuleViolation(f"must be below the root diameter {limit * 1e3:.6g} mm{what}; got "
+                            f"{value * 1e3:.6g} mm", *path)
 
 
 def _relative_rule(value: float, module: float, low: float, high: float, *path) -> None:

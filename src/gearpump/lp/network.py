@@ -1,10 +1,11 @@
 """Assemble the LP network of a pump: nodes, volumes and branches over one mesh cycle.
 
 Nodes: the tooth-space CVs of every axial slice (gear-1 spaces, then gear-2 spaces, per
-slice), then the outlet chamber and, with ``delivery = "orifice"``, the delivery-line volume
-(the *border* nodes, coupled to every slice); boundary nodes: the inlet (prescribed inlet
-pressure) and the end of the delivery line (outlet pressure, or the tank at the inlet pressure
-behind the load orifice).
+slice), then the outlet chamber, with ``delivery = "orifice"`` the delivery-line volume, and
+with a shaft bore and bushings one bore node per gear (the *border* nodes, coupled to every
+slice); boundary nodes: the inlet (prescribed inlet pressure; also the drain) and the end of
+the delivery line (outlet pressure, or the tank at the inlet pressure behind the load
+orifice).
 
 Branches (docs/lp-model.md §3):
 
@@ -19,12 +20,18 @@ tip            Couette-Poiseuille         w = b_l, h = radial clearance, L = tip
                                           under the bore, bore moving at -omega r_a
 lateral        Couette-Poiseuille         w = r_a - r_f, h = lateral clearance,
                                           L = mid-height tooth thickness, per face
+face_drain     radial plane Poiseuille    sector 2 pi/z of a face, root circle r_f to
+                                          the bore r_s, per face, to the bore node
+bearing        eccentric annulus          two bushings (D, L, C) per gear, bore node
+               Poiseuille                 to the drain
 line, load     orifice                    line diameter; load area
 =============  =========================  =========================================
 
 The tip and lateral shear terms are written in the gear's frame, where the CVs are at rest
 and the casing moves backwards: they carry oil from the leading space to the trailing one.
-The clearance layer between a space's tip opening and the bore belongs to the CV.
+The clearance layer between a space's tip opening and the bore belongs to the CV, and the
+layer over each sealed tip land is shared by the two spaces beside it, so that the lab-frame
+drag of the tip gap is the whole :math:`\\tfrac12 b h \\omega r_a` per gear.
 """
 
 from __future__ import annotations
@@ -77,6 +84,7 @@ class LPNetwork:
     node_block: np.ndarray
     node_local: np.ndarray
     slice_width: np.ndarray
+    bore_nodes: tuple[int, ...] = ()   # the shaft-bore node of each gear (drain paths), or none
 
     def branches(self, orifice_k: np.ndarray | None = None) -> Branches:
         """The volumes and branch tables packed for the integrator; ``orifice_k`` replaces
@@ -93,7 +101,7 @@ class LPNetwork:
 
 ORIFICE_KINDS = ("port_outlet", "port_inlet", "groove_outlet", "groove_inlet", "mesh", "line",
                  "load", "axial")
-LINEAR_KINDS = ("tip", "lateral")
+LINEAR_KINDS = ("tip", "lateral", "face_drain", "bearing")
 
 
 def _slot_dh(w, h):
@@ -126,6 +134,13 @@ class NetworkInputs:
     viscosity: float                        # reference dynamic [Pa s]
     eccentricity: np.ndarray | None = None  # (n, 2 gears, 2) gear-centre offsets [m], pump frame
     min_tip_gap: float = 1e-6               # [m] floor of the tip gap (tip touching the bore)
+    # drain paths (docs/lp-model.md, "Face-to-drain and bearing paths"); None: no such path
+    shaft_radius: float | None = None       # r_s, inner edge of the face path [m]
+    bearing: tuple[float, float, float] | None = None   # bushing (D, L, C) [m]; None: open bore
+    bearing_eccentricity: float = 0.0       # stated epsilon when ``eccentricity`` is None [-]
+    drain_offset: float = 0.0               # drain minus inlet pressure [Pa] (external drain)
+    pressure_viscosity: float = 0.0         # Barus alpha [1/Pa] (only for drain_offset)
+    drain_barus: float = 1.0                # Barus factor at the drain pressure [-]
 
 
 def tip_gaps(radial_clearance, eccentricity, angle_from_centre_line, gear):
@@ -149,6 +164,10 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
     outlet = n_cv
     line = n_cv + 1 if inp.line_volume is not None else -1
     n_states = n_cv + (2 if line >= 0 else 1)
+    bores = ()
+    if inp.shaft_radius is not None and inp.bearing is not None:
+        bores = (n_states, n_states + 1)    # one bore node per gear, both faces
+        n_states += 2
     inlet = n_states
     end = n_states + 1
     nu = inp.viscosity / inp.density
@@ -168,6 +187,8 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
     volume = np.zeros((n, n_states))
     jump = np.zeros((n, n_states))
     volume[:, outlet] = inp.outlet_volume
+    for g, node in enumerate(bores):
+        volume[:, node] = bore_volume(inp.bearing, inp.shaft_radius, rf[g], inp.lateral_clearance)
     if line >= 0:
         volume[:, line] = inp.line_volume
     ocols = []   # per column: (a (n,), b (n,), k (n,), dpt (n,), kind)
@@ -195,6 +216,15 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
             h_tooth = np.maximum(h_tooth, inp.min_tip_gap)
         volume[:, base:base + zc] = b_l * (tables.area[rows, col]
                                            + h_of * tables.covered_arc[rows, col])
+        # the clearance layer over each sealed tip land is carried with the gear: half to
+        # each space beside the land (docs/lp-model.md, "Tip-land layer")
+        for q in range(zc):
+            g = gear_of[q]
+            s_ = local_of[q]
+            ahead = base + ((s_ + 1) % z1 if g == 0 else z1 + (s_ - 1) % z2)
+            layer = 0.5 * b_l * h_tooth[:, q] * tables.tip_sealed[rows[:, 0], col[:, q]]
+            volume[:, base + q] += layer
+            volume[:, ahead] += layer
         jump[:, base:base + zc] = b_l * tables.jump[rows, col]
         states = base + np.arange(zc)[None, :].repeat(n, axis=0)
         # ports
@@ -269,6 +299,9 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
                 q_lat = faces * h_lat * omega[g] * (ra[g] ** 2 - rf[g] ** 2) / 4.0
                 lcols.append((np.full(n, ahead), np.full(n, base + q), np.full(n, g_lat),
                               np.full(n, q_lat), LINEAR_KINDS.index("lateral")))
+        if faces:
+            lcols.extend(_face_paths(inp, (z1, z2), rf, base, faces, bores, inlet, n))
+    lcols.extend(_bearing_paths(inp, bores, inlet, n))
     # helical slices: each tooth space is one channel along the axis; neighbouring slices of
     # a space are joined through its cross-section (an orifice of C_d = 1 and that area)
     for sl in range(ns - 1):
@@ -340,7 +373,98 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
                      line_column=line_column, block_nodes=block_nodes, block_size=block_size,
                      block_band=block_band,
                      border_nodes=border, node_block=node_block, node_local=node_local,
-                     slice_width=np.full(ns, b_l))
+                     slice_width=np.full(ns, b_l), bore_nodes=tuple(bores))
+
+
+def face_conductance(h: float, viscosity: float, teeth: int, root_radius: float,
+                     shaft_radius: float) -> float:
+    """Conductance [m^3/(s Pa)] of one tooth space's sector of one gear face, from the root
+    circle to the shaft bore: plane Poiseuille flow between parallel plates, radial, over an
+    annular sector of angle :math:`2\\pi/z` (Reynolds equation in polar coordinates with
+    :math:`\\partial p/\\partial\\theta = 0`; e.g. Hamrock, *Fundamentals of Fluid Film
+    Lubrication*, 2nd ed., ch. 7, radial flow between parallel disks):
+
+    .. math:: g = \\frac{2\\pi}{z}\\,\\frac{h^3}{12\\mu\\ln(r_f/r_s)}
+    """
+    return (2.0 * math.pi / teeth) * h ** 3 / (12.0 * viscosity
+                                               * math.log(root_radius / shaft_radius))
+
+
+def bearing_conductance(diameter: float, length: float, clearance: float, viscosity: float,
+                        eccentricity_ratio):
+    """Axial conductance [m^3/(s Pa)] of one plain bushing with a pressure difference between
+    its ends: Poiseuille flow along the eccentric film :math:`h = C(1 + \\varepsilon\\cos\\theta)`,
+    :math:`Q = \\frac{R\\,\\Delta p}{12\\mu L}\\int_0^{2\\pi} h^3\\,d\\theta`, i.e.
+
+    .. math:: g = \\frac{\\pi D C^3 (1 + 1.5\\varepsilon^2)}{12\\mu L}
+
+    (Khonsari & Booser, *Applied Tribology*, 2nd ed., 2008, §8.6, end flow of a
+    pressure-fed bearing; the journal rotation adds no axial flow)."""
+    eps = np.asarray(eccentricity_ratio, dtype=float)
+    return (math.pi * diameter * clearance ** 3 * (1.0 + 1.5 * eps * eps)
+            / (12.0 * viscosity * length))
+
+
+def bore_volume(bearing, shaft_radius: float, root_radius: float, lateral_clearance: float):
+    """Oil volume [m^3] of one gear's bore node: the films of its two bushings and of its two
+    face annuli between the shaft and the root circle."""
+    d, length, c = bearing
+    return (2.0 * math.pi * d * c * length
+            + 2.0 * math.pi * (root_radius ** 2 - shaft_radius ** 2) * lateral_clearance)
+
+
+def _to_drain(inp: NetworkInputs, g):
+    """(conductance, shear term) of a laminar branch ending at the drain, booked on the inlet
+    boundary node. An external drain at :math:`p_d = p_{in} + s`:
+    :math:`g\\,B(\\tfrac{p+p_d}{2})(p - p_d)` is written
+    :math:`g e^{-\\alpha s/2}\\,B(\\tfrac{p+p_{in}}{2})(p - p_{in}) - g B(p_d)\\,s`, with the
+    Barus factor :math:`B(p) = e^{-\\alpha(p - p_{ref})}` of the offset taken at the drain
+    pressure (exact for alpha = 0 and for an inlet drain, s = 0)."""
+    s = inp.drain_offset
+    if s == 0.0:
+        return g, np.zeros_like(g)
+    alpha = inp.pressure_viscosity
+    return g * math.exp(-0.5 * alpha * s), -g * inp.drain_barus * s
+
+
+def _face_paths(inp: NetworkInputs, teeth, rf, base: int, faces: int, bores, inlet: int,
+                n: int) -> list:
+    """Face-to-drain branches of one slice: each tooth space to its gear's bore node (or
+    straight to the drain when no bushing is given), ``faces`` gear faces."""
+    if inp.shaft_radius is None:
+        return []
+    cols = []
+    z1 = teeth[0]
+    for q in range(sum(teeth)):
+        gear = 0 if q < z1 else 1
+        g = faces * face_conductance(inp.lateral_clearance, inp.viscosity, teeth[gear],
+                                     rf[gear], inp.shaft_radius)
+        g = np.full(n, g)
+        if bores:
+            q0 = np.zeros(n)
+            end = bores[gear]
+        else:
+            g, q0 = _to_drain(inp, g)
+            end = inlet
+        cols.append((np.full(n, base + q), np.full(n, end), g, q0,
+                     LINEAR_KINDS.index("face_drain")))
+    return cols
+
+
+def _bearing_paths(inp: NetworkInputs, bores, inlet: int, n: int) -> list:
+    """Each gear's bore node to the drain through its two bushings (in parallel), with the
+    eccentricity ratio of the gear-centre offsets when given, else the stated one."""
+    cols = []
+    for gear, node in enumerate(bores):
+        d, length, c = inp.bearing
+        if inp.eccentricity is not None:
+            eps = np.minimum(np.hypot(inp.eccentricity[:, gear, 0],
+                                      inp.eccentricity[:, gear, 1]) / c, 1.0)
+        else:
+            eps = np.full(n, inp.bearing_eccentricity)
+        g, q0 = _to_drain(inp, 2.0 * bearing_conductance(d, length, c, inp.viscosity, eps))
+        cols.append((np.full(n, node), np.full(n, inlet), g, q0, LINEAR_KINDS.index("bearing")))
+    return cols
 
 
 def banded_order(n_nodes: int, branch_pairs) -> tuple[np.ndarray, int]:

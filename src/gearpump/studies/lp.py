@@ -52,6 +52,11 @@ DEFAULT_VOLUME_RATIO = 10.0
 #: the land it crosses (tip land for the radial gap, mid-height tooth thickness laterally) [-]
 MAX_GAP_RATIO = 0.2
 
+#: bushing eccentricity ratio of the drain-path law when the loads are not known (a plain
+#: LP run): concentric, the lower bound of the axial flow (factor 1 + 1.5 eps^2 = 1); the
+#: coupled micromotion run uses its own eccentricity at every frame [-]
+STATED_BEARING_ECCENTRICITY = 0.0
+
 
 def solver_settings(pump: PumpInput) -> LPSolverSettings:
     """The periodic driver's settings from the pump file (``[lp]``, the angular step)."""
@@ -92,7 +97,32 @@ def _initial_pressures(net: LPNetwork, tables: CycleTables, pump: PumpInput) -> 
         p[net.line_node] = p_out
     p[net.inlet_node] = p_in
     p[net.end_node] = p_in if net.line_node >= 0 else p_out
+    for node in net.bore_nodes:
+        p[node] = 0.5 * (p_in + p_out)
     return p
+
+
+def drain_inputs(pump: PumpInput, oil) -> dict:
+    """The :class:`NetworkInputs` fields of the face-to-drain and bearing paths: the shaft
+    radius (``gears.shaft_diameter``, default ``bearings.diameter``; none: no drain paths),
+    the bushings (none: the bore is open to the drain) and the external drain's offset from
+    the inlet pressure with its Barus factor."""
+    d_shaft = pump.gears.shaft_diameter
+    brg = pump.bearings
+    if d_shaft is None and brg is not None:
+        d_shaft = brg.diameter
+    if d_shaft is None:
+        return {}
+    offset = 0.0
+    if pump.casing.drain == "external":
+        offset = pump.casing.drain_pressure - pump.operating.inlet_pressure
+    alpha = oil.pressure_viscosity
+    return {"shaft_radius": 0.5 * d_shaft,
+            "bearing": None if brg is None else (brg.diameter, brg.length, brg.radial_clearance),
+            "bearing_eccentricity": STATED_BEARING_ECCENTRICITY, "drain_offset": offset,
+            "pressure_viscosity": alpha,
+            "drain_barus": math.exp(-alpha * (pump.operating.inlet_pressure + offset
+                                              - oil.reference_pressure))}
 
 
 def _gap_lengths(pair) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -191,7 +221,8 @@ def lp_problem(pump: PumpInput, tables: CycleTables | None = None, use_cache: bo
         outlet_volume=v_out, line_volume=v_line, line_area=math.pi * lp.line_diameter ** 2 / 4,
         load_area=load_area, cd_port=cd.port, cd_groove=cd.groove, cd_mesh=cd.mesh,
         cd_line=cd.line, cd_load=cd.load, transition_reynolds=lp.transition_reynolds,
-        density=oil.density, viscosity=oil.viscosity, eccentricity=eccentricity)
+        density=oil.density, viscosity=oil.viscosity, eccentricity=eccentricity,
+        **drain_inputs(pump, oil))
     net = build_network(pair, tables, inputs)
     return LPProblem(network=net, tables=tables, oil=oil,
                      initial_pressures=_initial_pressures(net, tables, pump), speed=omega,
@@ -253,6 +284,7 @@ def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True, work
 
 __all__ = ["COARSE_STEP", "DEFAULT_VOLUME_RATIO", "MASS_BALANCE_PROMISE", "MAX_GAP_RATIO",
            "NEWTON_ATTEMPTS", "NEWTON_LATER", "NEWTON_START", "NO_DELIVERY", "PRESSURE_MATCH",
-           "PRESSURE_MATCH_GIVEN_LOAD", "SUSPICIOUS_ETA", "SUSPICIOUS_ETA_ABOVE", "LPProblem",
-           "LPSolution", "LPSolverSettings", "accept_solution", "check_lp_inputs", "lp_budget",
+           "PRESSURE_MATCH_GIVEN_LOAD", "STATED_BEARING_ECCENTRICITY", "SUSPICIOUS_ETA",
+           "SUSPICIOUS_ETA_ABOVE", "LPProblem", "LPSolution", "LPSolverSettings",
+           "accept_solution", "check_lp_inputs", "drain_inputs", "lp_budget",
            "lp_problem", "relief_groove_polygons", "run_lp", "solve_lp", "solver_settings"]

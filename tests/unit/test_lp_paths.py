@@ -1,0 +1,258 @@
+"""LP leakage paths of issue 11 (item 1, the path tests of item 8): face-to-drain, bearings,
+the tip-land clearance layer.
+
+Every expected value comes from an independent computation: quadrature of the radial and
+axial film resistances (not the closed forms the network uses), the lab-frame Couette drag
+of the tip gap, and the node balance of the solved pressures. Runs use the Table 6 example
+pump at 1 deg, about a second each.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from gearpump.config import load_pump_file
+from gearpump.errors import InputError
+from gearpump.lp.network import LINEAR_KINDS
+from gearpump.lp.postprocess import branch_flows, summarise
+from gearpump.studies.geometry import gear_pair_from_input
+from gearpump.studies.lp import lp_problem, solve_lp
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "ch3_table6.toml"
+COARSE = 'kinematics.angular_step="1 deg"'
+
+
+def pump_at(*overrides):
+    return load_pump_file(EXAMPLE, [COARSE, *overrides])
+
+
+def columns(net, kind):
+    return np.flatnonzero(net.linear_kind[0] == LINEAR_KINDS.index(kind))
+
+
+_SOLS: dict = {}
+
+
+def solved(*overrides):
+    if overrides not in _SOLS:
+        _SOLS[overrides] = solve_lp(pump_at(*overrides))
+    return _SOLS[overrides]
+
+
+# ------------------------------------------------------------------ conductances as built
+
+
+def radial_disk_conductance(h, mu, r_in, r_out):
+    """One whole face by quadrature: dp/dr = -12 mu Q / (2 pi r h^3) integrated from the
+    bore to the root circle (no logarithm written)."""
+    resistance, _ = quad(lambda r: 12.0 * mu / (2.0 * math.pi * r * h ** 3), r_in, r_out)
+    return 1.0 / resistance
+
+
+def eccentric_annulus_conductance(d, length, c, mu, eps):
+    """One bushing by quadrature of the axial Poiseuille flow round the film
+    h = C (1 + eps cos theta): Q = (R dp / (12 mu L)) int h^3 dtheta."""
+    integral, _ = quad(lambda t: (c * (1.0 + eps * math.cos(t))) ** 3, 0.0, 2.0 * math.pi)
+    return 0.5 * d * integral / (12.0 * mu * length)
+
+
+def test_face_paths_sum_to_the_parallel_disk_law_per_face():
+    pump = pump_at()
+    prob = lp_problem(pump)
+    net = prob.network
+    pair = gear_pair_from_input(pump.gears)
+    h, mu = pump.casing.lateral_clearance, prob.oil.viscosity
+    cols = columns(net, "face_drain")
+    z1, z2 = pump.gears.teeth
+    assert cols.size == z1 + z2                      # one branch per space (both faces)
+    a, b, g = net.linear_a[0, cols], net.linear_b[0, cols], net.linear_g[:, cols]
+    assert np.all(g == g[:1])                        # constant over the cycle
+    r_s = 0.5 * pump.bearings.diameter               # default shaft diameter
+    for gear, (lo, hi) in enumerate(((0, z1), (z1, z1 + z2))):
+        mine = (a >= lo) & (a < hi)
+        assert np.all(b[mine] == net.bore_nodes[gear])
+        per_face = g[0, mine].sum() / 2.0
+        expected = radial_disk_conductance(h, mu, r_s, pair.root_radius[gear])
+        assert per_face == pytest.approx(expected, rel=1e-9)
+        assert np.all(net.linear_q0[:, cols][:, mine] == 0.0)   # no radial shear flow
+
+
+def test_face_paths_follow_the_shaft_diameter_key():
+    pump = pump_at('gears.shaft_diameter="8 mm"')
+    net = lp_problem(pump).network
+    pair = gear_pair_from_input(pump.gears)
+    cols = columns(net, "face_drain")
+    g = net.linear_g[0, cols][:pump.gears.teeth[0]].sum() / 2.0
+    expected = radial_disk_conductance(pump.casing.lateral_clearance, lp_problem(pump).oil.viscosity,
+                                       4e-3, pair.root_radius[0])
+    assert g == pytest.approx(expected, rel=1e-9)
+
+
+@pytest.mark.parametrize("eps", [0.0, 0.4, 0.8])
+def test_bearing_paths_are_two_eccentric_bushings(eps):
+    pump = pump_at()
+    n = lp_problem(pump).tables.n_steps
+    c = pump.bearings.radial_clearance
+    # gear 1 at eccentricity eps along +x, gear 2 at eps/2 along a skew direction
+    ecc = np.zeros((n, 2, 2))
+    ecc[:, 0, 0] = eps * c
+    ecc[:, 1, :] = 0.5 * eps * c * np.array([0.6, -0.8])
+    prob = lp_problem(pump, eccentricity=ecc)
+    net = prob.network
+    cols = columns(net, "bearing")
+    assert cols.size == 2
+    brg, mu = pump.bearings, prob.oil.viscosity
+    for gear, e in enumerate((eps, 0.5 * eps)):
+        col = cols[gear]
+        assert net.linear_a[0, col] == net.bore_nodes[gear]
+        assert net.linear_b[0, col] == net.inlet_node                # inlet drain
+        expected = 2 * eccentric_annulus_conductance(brg.diameter, brg.length, c, mu, e)
+        assert net.linear_g[:, col] == pytest.approx(expected, rel=1e-9)
+        assert np.all(net.linear_q0[:, col] == 0.0)
+
+
+def test_without_bushings_the_face_paths_drain_straight_to_the_inlet():
+    pump = pump_at()
+    pump = pump.model_copy(update={"bearings": None,
+                                   "gears": pump.gears.model_copy(update={"shaft_diameter": 0.012})})
+    net = lp_problem(pump).network
+    assert net.bore_nodes == ()
+    assert columns(net, "bearing").size == 0
+    cols = columns(net, "face_drain")
+    assert np.all(net.linear_b[0, cols] == net.inlet_node)
+
+
+def test_no_shaft_and_no_bearings_means_no_drain_paths():
+    pump = pump_at().model_copy(update={"bearings": None})
+    net = lp_problem(pump).network
+    assert columns(net, "face_drain").size == 0 and net.bore_nodes == ()
+
+
+# ------------------------------------------------------------------ flows in the solved run
+
+
+def test_flows_run_from_the_high_pressure_spaces_to_the_drain():
+    sol = solved()
+    net = sol.network
+    _, q_lin = branch_flows(sol)
+    p = sol.pressures
+    p_in = sol.inlet_pressure
+    for gear, bore in enumerate(net.bore_nodes):
+        # the bore sits between the inlet and the outlet pressure
+        assert np.all(p[:, bore] > p_in) and np.all(p[:, bore] < sol.outlet_pressure)
+        # every bearing carries oil from the bore to the drain
+        col = columns(net, "bearing")[gear]
+        assert np.all(q_lin[:, col] > 0)
+    cols = columns(net, "face_drain")
+    a, b = net.linear_a[0, cols], net.linear_b[0, cols]
+    dp = p[:, a] - p[:, b]
+    q = q_lin[:, cols]
+    big = np.abs(dp) > 1e3
+    assert np.all(np.sign(q[big]) == np.sign(dp[big]))   # downhill, spaces -> bore when higher
+    # the spaces near the outlet feed the bore, those open to the inlet take from it
+    assert q.max() > 0 > q.min()
+    assert q_lin[:, cols].sum(axis=1).mean() > 0
+
+
+def test_bore_nodes_balance_their_face_inflow_and_bearing_outflow():
+    """Mean over the cycle: the mass the faces bring to a bore node leaves through its
+    bushings (the node's storage is periodic); densities rho_0 exp((p - p_in)/K) of the
+    upstream end of each branch (constant-modulus oil of the example)."""
+    sol = solved()
+    net = sol.network
+    _, q_lin = branch_flows(sol)
+    oil = pump_at().oil
+    p = sol.pressures
+
+    def rho(x):
+        return oil.density * np.exp((x - sol.inlet_pressure) / oil.bulk_modulus)
+
+    cols = columns(net, "face_drain")
+    for gear, bore in enumerate(net.bore_nodes):
+        mine = cols[net.linear_b[0, cols] == bore]
+        q = q_lin[:, mine]
+        upstream = np.where(q >= 0, p[:, net.linear_a[0, mine]], p[:, [bore]])
+        into = (rho(upstream) * q).sum(axis=1).mean()
+        out = (rho(p[:, bore]) * q_lin[:, columns(net, "bearing")[gear]]).mean()
+        assert out == pytest.approx(into, rel=1e-6)
+
+
+def test_bearing_flow_is_the_axial_law_at_the_solved_pressures():
+    sol = solved()
+    net = sol.network
+    _, q_lin = branch_flows(sol)
+    pump = pump_at()
+    brg = pump.bearings
+    g = 2 * eccentric_annulus_conductance(brg.diameter, brg.length, brg.radial_clearance,
+                                          sol.oil.viscosity, 0.0)
+    for gear, bore in enumerate(net.bore_nodes):
+        expected = g * (sol.pressures[:, bore] - sol.inlet_pressure)   # alpha = 0 here
+        assert q_lin[:, columns(net, "bearing")[gear]] == pytest.approx(expected, rel=1e-9)
+
+
+def test_external_drain_at_the_inlet_pressure_is_the_inlet_drain():
+    inlet = summarise(solved())
+    ext = summarise(solved('casing.drain="external"', 'casing.drain_pressure="1.01325 bar"'))
+    assert ext["volumetric_efficiency"] == pytest.approx(inlet["volumetric_efficiency"],
+                                                         rel=1e-12)
+
+
+def test_external_drain_pressure_sets_the_far_end_of_the_bushings():
+    """A drain at 11 bar: the bushing flow is g (p_bore - p_drain) and less oil is lost than
+    with the inlet drain."""
+    over = ('casing.drain="external"', 'casing.drain_pressure="11.01325 bar"')
+    sol = solved(*over)
+    net = sol.network
+    _, q_lin = branch_flows(sol)
+    brg = pump_at().bearings
+    g = 2 * eccentric_annulus_conductance(brg.diameter, brg.length, brg.radial_clearance,
+                                          sol.oil.viscosity, 0.0)
+    for gear, bore in enumerate(net.bore_nodes):
+        expected = g * (sol.pressures[:, bore] - 11.01325e5)
+        assert q_lin[:, columns(net, "bearing")[gear]] == pytest.approx(expected, rel=1e-9)
+        assert sol.pressures[:, bore].mean() > solved().pressures[:, bore].mean()
+    assert (summarise(sol)["volumetric_efficiency"]
+            > summarise(solved())["volumetric_efficiency"])
+
+
+# ------------------------------------------------------------------ tip-land layer
+
+
+@pytest.mark.parametrize("radial", ["20 um", "40 um"])
+def test_zero_pressure_flow_ratio_carries_the_whole_tip_drag(radial):
+    """At dp -> 0, everything else sealed (lateral 0.2 um, stiff oil), the delivery is the
+    kinematic displacement flow plus the lab-frame Couette drag of the tip gap, 1/2 b h u
+    per gear (u = omega r_a): Q/Q_th = 1 + sum_g b h_g omega_g r_a,g / (2 Q_th)."""
+    pump = pump_at('operating.outlet_pressure="1.01325 bar"', f'casing.radial_clearance="{radial}"',
+                   'casing.lateral_clearance="0.2 um"', 'oil.bulk_modulus="1600 GPa"')
+    s = summarise(solve_lp(pump))
+    pair = gear_pair_from_input(pump.gears)
+    z1, z2 = pump.gears.teeth
+    omega = (pump.operating.speed, pump.operating.speed * z1 / z2)
+    q_th = s["theoretical_flow_m3_s"]      # the closed-form displacement x speed
+    drag = sum(0.5 * pair.facewidth * h * w * ra for h, w, ra in
+               zip(pump.casing.radial_clearance, omega, pair.tip_radius))
+    assert s["volumetric_efficiency"] == pytest.approx(1.0 + drag / q_th, abs=1e-3)
+
+
+# ------------------------------------------------------------------ keys
+
+
+@pytest.mark.parametrize("overrides, key", [
+    (['casing.drain="external"'], "casing.drain_pressure"),
+    (['casing.drain_pressure="2 bar"'], "casing.drain_pressure"),
+    (['casing.drain="tank"'], "casing.drain"),
+    (['casing.drain="external"', 'casing.drain_pressure="0 bar"'], "casing.drain_pressure"),
+    (['gears.shaft_diameter="15 mm"'], "gears.shaft_diameter"),
+    (['gears.shaft_diameter="-1 mm"'], "gears.shaft_diameter"),
+    (['bearings.diameter="16 mm"'], "bearings.diameter"),
+])
+def test_drain_keys_are_refused_with_the_key_named(overrides, key):
+    with pytest.raises(InputError) as info:
+        pump_at(*overrides)
+    assert info.value.key == key
