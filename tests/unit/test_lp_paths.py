@@ -256,3 +256,65 @@ def test_drain_keys_are_refused_with_the_key_named(overrides, key):
     with pytest.raises(InputError) as info:
         pump_at(*overrides)
     assert info.value.key == key
+
+
+# ------------------------------------------------------------------ slope of delivery
+
+
+def network_slope(sol):
+    """dQ_delivery/d(P_out) [m^3/(s Pa)] of the quasi-static network: at every frame the
+    Laplacian of the branch conductances (laminar g; orifices linearised at the solved
+    pressures) is solved for the pressure response to a unit rise of the delivery pressure
+    (inlet fixed), and the line branch's flow response is averaged over the cycle."""
+    net = sol.network
+    n_st = net.n_states
+    boundary = np.array([sol.inlet_pressure, sol.outlet_pressure])
+    slopes = []
+    for i in range(sol.tables.n_steps):
+        p = np.concatenate([sol.pressures[i], boundary])
+        lap = np.zeros((n_st + 2, n_st + 2))
+
+        def join(a, b, g, lap=lap):
+            lap[a, a] += g
+            lap[b, b] += g
+            lap[a, b] -= g
+            lap[b, a] -= g
+
+        for c in range(net.orifice_a.shape[1]):
+            a, b, k = net.orifice_a[i, c], net.orifice_b[i, c], sol.orifice_k[i, c]
+            if a >= 0 and k > 0:
+                dp = p[a] - p[b]
+                t2 = net.orifice_dpt[i, c] ** 2
+                s = dp * dp + t2
+                join(a, b, k * (0.5 * dp * dp + t2) / (s * s ** 0.25))
+        for c in range(net.linear_a.shape[1]):
+            if net.linear_a[i, c] >= 0:
+                join(net.linear_a[i, c], net.linear_b[i, c], net.linear_g[i, c])
+        phi = np.linalg.solve(lap[:n_st, :n_st], -lap[:n_st, n_st:] @ np.array([0.0, 1.0]))
+        a, b = net.orifice_a[i, net.line_column], net.orifice_b[i, net.line_column]
+        slopes.append(-lap[a, b] * (phi[net.outlet_node] - 1.0))
+    return float(np.mean(slopes))
+
+
+def test_delivery_slope_is_the_network_conductance_of_the_paths():
+    """Linear regime (4 and 8 bar gauge, stiff oil, prescribed delivery pressure): the
+    slope of the time-integrated delivery against pressure equals the quasi-static slope
+    of the conductance network, and the part the drain paths add is the drain paths'
+    share of that network (runs with and without the bushings and shaft)."""
+    stiff = ('oil.bulk_modulus="1600 GPa"', 'lp.delivery="pressure"')
+    model, network = {}, {}
+    for drains in (True, False):
+        q = []
+        for bar in (4, 8):
+            pump = pump_at(*stiff, f'operating.outlet_pressure="{bar + 1.01325} bar"')
+            if not drains:
+                pump = pump.model_copy(update={"bearings": None})
+            sol = solve_lp(pump)
+            q.append(summarise(sol)["mean_outlet_flow_m3_s"])
+            network[drains] = network_slope(sol)
+        model[drains] = (q[1] - q[0]) / 4e5
+    assert model[True] == pytest.approx(network[True], rel=0.05)
+    assert model[False] == pytest.approx(network[False], rel=0.05)
+    added = model[True] - model[False]
+    assert added < 0
+    assert added == pytest.approx(network[True] - network[False], rel=0.02)
