@@ -4,7 +4,8 @@ the tip-land clearance layer.
 Every expected value comes from an independent computation: quadrature of the radial and
 axial film resistances (not the closed forms the network uses), the lab-frame Couette drag
 of the tip gap, and the node balance of the solved pressures. Runs use the Table 6 example
-pump at 1 deg, about a second each.
+pump at 1 deg, about a second each. Conductances are ~1e-13 m^3/(s Pa): every comparison
+sets ``abs=0`` (pytest.approx's default absolute tolerance of 1e-12 would pass anything).
 """
 
 from __future__ import annotations
@@ -78,7 +79,7 @@ def test_face_paths_sum_to_the_parallel_disk_law_per_face():
         assert np.all(b[mine] == net.bore_nodes[gear])
         per_face = g[0, mine].sum() / 2.0
         expected = radial_disk_conductance(h, mu, r_s, pair.root_radius[gear])
-        assert per_face == pytest.approx(expected, rel=1e-9)
+        assert per_face == pytest.approx(expected, rel=1e-9, abs=0.0)
         assert np.all(net.linear_q0[:, cols][:, mine] == 0.0)   # no radial shear flow
 
 
@@ -90,7 +91,7 @@ def test_face_paths_follow_the_shaft_diameter_key():
     g = net.linear_g[0, cols][:pump.gears.teeth[0]].sum() / 2.0
     expected = radial_disk_conductance(pump.casing.lateral_clearance, lp_problem(pump).oil.viscosity,
                                        4e-3, pair.root_radius[0])
-    assert g == pytest.approx(expected, rel=1e-9)
+    assert g == pytest.approx(expected, rel=1e-9, abs=0.0)
 
 
 @pytest.mark.parametrize("eps", [0.0, 0.4, 0.8])
@@ -112,7 +113,7 @@ def test_bearing_paths_are_two_eccentric_bushings(eps):
         assert net.linear_a[0, col] == net.bore_nodes[gear]
         assert net.linear_b[0, col] == net.inlet_node                # inlet drain
         expected = 2 * eccentric_annulus_conductance(brg.diameter, brg.length, c, mu, e)
-        assert net.linear_g[:, col] == pytest.approx(expected, rel=1e-9)
+        assert net.linear_g[:, col] == pytest.approx(expected, rel=1e-9, abs=0.0)
         assert np.all(net.linear_q0[:, col] == 0.0)
 
 
@@ -179,7 +180,7 @@ def test_bore_nodes_balance_their_face_inflow_and_bearing_outflow():
         upstream = np.where(q >= 0, p[:, net.linear_a[0, mine]], p[:, [bore]])
         into = (rho(upstream) * q).sum(axis=1).mean()
         out = (rho(p[:, bore]) * q_lin[:, columns(net, "bearing")[gear]]).mean()
-        assert out == pytest.approx(into, rel=1e-6)
+        assert out == pytest.approx(into, rel=1e-6, abs=0.0)
 
 
 def test_bearing_flow_is_the_axial_law_at_the_solved_pressures():
@@ -192,7 +193,8 @@ def test_bearing_flow_is_the_axial_law_at_the_solved_pressures():
                                           sol.oil.viscosity, 0.0)
     for gear, bore in enumerate(net.bore_nodes):
         expected = g * (sol.pressures[:, bore] - sol.inlet_pressure)   # alpha = 0 here
-        assert q_lin[:, columns(net, "bearing")[gear]] == pytest.approx(expected, rel=1e-9)
+        got = q_lin[:, columns(net, "bearing")[gear]]
+        assert got == pytest.approx(expected, rel=1e-9, abs=0.0)
 
 
 def test_external_drain_at_the_inlet_pressure_is_the_inlet_drain():
@@ -214,7 +216,8 @@ def test_external_drain_pressure_sets_the_far_end_of_the_bushings():
                                           sol.oil.viscosity, 0.0)
     for gear, bore in enumerate(net.bore_nodes):
         expected = g * (sol.pressures[:, bore] - 11.01325e5)
-        assert q_lin[:, columns(net, "bearing")[gear]] == pytest.approx(expected, rel=1e-9)
+        got = q_lin[:, columns(net, "bearing")[gear]]
+        assert got == pytest.approx(expected, rel=1e-9, abs=0.0)
         assert sol.pressures[:, bore].mean() > solved().pressures[:, bore].mean()
     assert (summarise(sol)["volumetric_efficiency"]
             > summarise(solved())["volumetric_efficiency"])
@@ -313,8 +316,8 @@ def test_delivery_slope_is_the_network_conductance_of_the_paths():
             q.append(summarise(sol)["mean_outlet_flow_m3_s"])
             network[drains] = network_slope(sol)
         model[drains] = (q[1] - q[0]) / 4e5
-    assert model[True] == pytest.approx(network[True], rel=0.05)
-    assert model[False] == pytest.approx(network[False], rel=0.05)
+    assert model[True] == pytest.approx(network[True], rel=0.05, abs=0.0)
+    assert model[False] == pytest.approx(network[False], rel=0.05, abs=0.0)
     added = model[True] - model[False]
     assert added < 0
-    assert added == pytest.approx(network[True] - network[False], rel=0.02)
+    assert added == pytest.approx(network[True] - network[False], rel=0.02, abs=0.0)
