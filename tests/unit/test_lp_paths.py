@@ -253,12 +253,23 @@ def test_zero_pressure_flow_ratio_carries_the_whole_tip_drag(radial):
     (['casing.drain="external"', 'casing.drain_pressure="0 bar"'], "casing.drain_pressure"),
     (['gears.shaft_diameter="15 mm"'], "gears.shaft_diameter"),
     (['gears.shaft_diameter="-1 mm"'], "gears.shaft_diameter"),
-    (['bearings.diameter="16 mm"'], "bearings.diameter"),
 ])
 def test_drain_keys_are_refused_with_the_key_named(overrides, key):
     with pytest.raises(InputError) as info:
         pump_at(*overrides)
     assert info.value.key == key
+
+
+def test_a_bearing_wider_than_the_roots_is_refused_by_the_lp_model_only():
+    """bearings.diameter is the default shaft diameter: the LP model refuses one outside the
+    root circles (16 mm > 2 r_f = 14.7 mm), the schema does not (older files stay valid for
+    check, geometry, bearing), and a given shaft diameter lifts the refusal."""
+    pump = pump_at('bearings.diameter="16 mm"')
+    with pytest.raises(InputError) as info:
+        lp_problem(pump)
+    assert info.value.key == "bearings.diameter"
+    net = lp_problem(pump_at('bearings.diameter="16 mm"', 'gears.shaft_diameter="12 mm"')).network
+    assert columns(net, "face_drain").size == sum(pump.gears.teeth)
 
 
 # ------------------------------------------------------------------ slope of delivery

@@ -487,20 +487,17 @@ def nominal_root_radii(gears: GearsInput) -> tuple[float, float]:
 
 
 def _shaft_inside_the_roots(pump: "PumpInput") -> None:
-    """The shaft bore (the inner edge of the face-to-drain path) lies inside both root
-    circles: the face path runs radially from the root circle r_f to the bore r_s < r_f."""
-    if pump.gears.shaft_diameter is not None:
-        value, path = pump.gears.shaft_diameter, ("gears", "shaft_diameter")
-        what = ""
-    elif pump.bearings is not None:
-        value, path = pump.bearings.diameter, ("bearings", "diameter")
-        what = " (it is the shaft diameter when gears.shaft_diameter is not given)"
-    else:
+    """A given shaft bore (the inner edge of the face-to-drain path) lies inside both root
+    circles: the face path runs radially from the root circle r_f to the bore r_s < r_f.
+    (The default, ``bearings.diameter``, is checked by the LP model only, so that files
+    written before the key existed keep working for every other command.)"""
+    value = pump.gears.shaft_diameter
+    if value is None:
         return
     limit = 2.0 * min(nominal_root_radii(pump.gears))
     if not value < limit:
-        raise RuleViolation(f"must be below the root diameter {limit * 1e3:.6g} mm{what}; got "
-                            f"{value * 1e3:.6g} mm", *path)
+        raise RuleViolation(f"must be below the root diameter {limit * 1e3:.6g} mm; got "
+                            f"{value * 1e3:.6g} mm", "gears", "shaft_diameter")
 
 
 def _relative_rule(value: float, module: float, low: float, high: float, *path) -> None:

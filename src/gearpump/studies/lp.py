@@ -144,7 +144,9 @@ def check_lp_inputs(pump: PumpInput, pair) -> None:
     clearance is small against the land it crosses (:data:`MAX_GAP_RATIO`), and positive
     (checked here too: callers such as ``validate`` build pumps from CSV rows). Beyond that the
     'gap' is an open channel and the laws give nonsense (a 10 m lateral clearance gave a
-    negative volumetric efficiency, a 1e30 um radial one a division by zero).
+    negative volumetric efficiency, a 1e30 um radial one a division by zero). The default
+    shaft diameter (``bearings.diameter``) must lie inside the root circles (the face path
+    runs from the root circle inwards to the bore).
     """
     lands, mids = _gap_lengths(pair)
     for g in (0, 1):
@@ -155,6 +157,13 @@ def check_lp_inputs(pump: PumpInput, pair) -> None:
                              f"must lie in (0, {limit * 1e6:.4g}] um for gear {g + 1} (0.2 x its tip "
                              f"land of {lands[g] * 1e3:.4g} mm: the LP tip-gap law is a thin "
                              "film)")
+    if pump.gears.shaft_diameter is None and pump.bearings is not None:
+        d, root = pump.bearings.diameter, 2.0 * min(pair.root_radius)
+        if not d < root:
+            raise InputError("bearings.diameter", f"{d * 1e3:.6g} mm",
+                             f"must be below the root diameter {root * 1e3:.6g} mm for the LP "
+                             "face-to-drain path (it is the shaft diameter when "
+                             "gears.shaft_diameter is not given); give gears.shaft_diameter")
     h = pump.casing.lateral_clearance
     limit = MAX_GAP_RATIO * min(mids)
     if not 0.0 < h <= limit:
