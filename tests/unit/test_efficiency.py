@@ -77,10 +77,13 @@ def test_budget_closes_the_loss(overrides):
     # the same from the two solutions directly (the result stores what the function gives)
     again = leakage_budget(sol, zero)
     assert sum(again.values()) == pytest.approx(loss, rel=1e-9)
-    # the leading path is the tip gap's pressure flow, and the paths that cannot exist yet
-    # (no face drain, no bearing flow in the network) are zero
-    assert budget["tip_poiseuille"] == max(budget.values())
-    assert budget["face_to_drain"] == 0.0 and budget["bearings"] == 0.0
+    # the tip gap's pressure flow leads the paths between tooth spaces; the face paths to
+    # the bore carry a loss (the bushings are in series with them, behind the control
+    # surface, so "bearings" books no crossing of its own: docs/efficiency.md)
+    between_spaces = ("tip_poiseuille", "lateral_tooth_to_tooth", "lateral_across_mesh",
+                      "mesh_backlash")
+    assert budget["tip_poiseuille"] == max(budget[k] for k in between_spaces)
+    assert budget["face_to_drain"] > 0.0
 
 
 def test_delivery_is_the_sum_of_its_terms():

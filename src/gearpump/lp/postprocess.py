@@ -69,7 +69,7 @@ def summarise(sol) -> dict:
     leakage = {}
     zc = net.cvs_per_slice
     for g, name in ((0, "drive"), (1, "driven")):
-        for path in LINEAR_KINDS:
+        for path in ("tip", "lateral"):      # the drain paths are in the budget
             total = np.zeros(n)
             for c in range(q_lin.shape[1]):
                 if LINEAR_KINDS[kinds_l[c]] != path:

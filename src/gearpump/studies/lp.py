@@ -52,6 +52,11 @@ DEFAULT_VOLUME_RATIO = 10.0
 #: the land it crosses (tip land for the radial gap, mid-height tooth thickness laterally) [-]
 MAX_GAP_RATIO = 0.2
 
+#: bushing eccentricity ratio of the drain-path law when the loads are not known (a plain
+#: LP run): concentric, the lower bound of the axial flow (factor 1 + 1.5 eps^2 = 1); the
+#: coupled micromotion run uses its own eccentricity at every frame [-]
+STATED_BEARING_ECCENTRICITY = 0.0
+
 
 def solver_settings(pump: PumpInput) -> LPSolverSettings:
     """The periodic driver's settings from the pump file (``[lp]``, the angular step)."""
@@ -92,7 +97,32 @@ def _initial_pressures(net: LPNetwork, tables: CycleTables, pump: PumpInput) -> 
         p[net.line_node] = p_out
     p[net.inlet_node] = p_in
     p[net.end_node] = p_in if net.line_node >= 0 else p_out
+    for node in net.bore_nodes:
+        p[node] = 0.5 * (p_in + p_out)
     return p
+
+
+def drain_inputs(pump: PumpInput, oil) -> dict:
+    """The :class:`NetworkInputs` fields of the face-to-drain and bearing paths: the shaft
+    radius (``gears.shaft_diameter``, default ``bearings.diameter``; none: no drain paths),
+    the bushings (none: the bore is open to the drain) and the external drain's offset from
+    the inlet pressure with its Barus factor."""
+    d_shaft = pump.gears.shaft_diameter
+    brg = pump.bearings
+    if d_shaft is None and brg is not None:
+        d_shaft = brg.diameter
+    if d_shaft is None:
+        return {}
+    offset = 0.0
+    if pump.casing.drain == "external":
+        offset = pump.casing.drain_pressure - pump.operating.inlet_pressure
+    alpha = oil.pressure_viscosity
+    return {"shaft_radius": 0.5 * d_shaft,
+            "bearing": None if brg is None else (brg.diameter, brg.length, brg.radial_clearance),
+            "bearing_eccentricity": STATED_BEARING_ECCENTRICITY, "drain_offset": offset,
+            "pressure_viscosity": alpha,
+            "drain_barus": math.exp(-alpha * (pump.operating.inlet_pressure + offset
+                                              - oil.reference_pressure))}
 
 
 def _gap_lengths(pair) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -114,7 +144,9 @@ def check_lp_inputs(pump: PumpInput, pair) -> None:
     clearance is small against the land it crosses (:data:`MAX_GAP_RATIO`), and positive
     (checked here too: callers such as ``validate`` build pumps from CSV rows). Beyond that the
     'gap' is an open channel and the laws give nonsense (a 10 m lateral clearance gave a
-    negative volumetric efficiency, a 1e30 um radial one a division by zero).
+    negative volumetric efficiency, a 1e30 um radial one a division by zero). The default
+    shaft diameter (``bearings.diameter``) must lie inside the root circles (the face path
+    runs from the root circle inwards to the bore).
     """
     lands, mids = _gap_lengths(pair)
     for g in (0, 1):
@@ -125,6 +157,13 @@ def check_lp_inputs(pump: PumpInput, pair) -> None:
                              f"must lie in (0, {limit * 1e6:.4g}] um for gear {g + 1} (0.2 x its tip "
                              f"land of {lands[g] * 1e3:.4g} mm: the LP tip-gap law is a thin "
                              "film)")
+    if pump.gears.shaft_diameter is None and pump.bearings is not None:
+        d, root = pump.bearings.diameter, 2.0 * min(pair.root_radius)
+        if not d < root:
+            raise InputError("bearings.diameter", f"{d * 1e3:.6g} mm",
+                             f"must be below the root diameter {root * 1e3:.6g} mm for the LP "
+                             "face-to-drain path (it is the shaft diameter when "
+                             "gears.shaft_diameter is not given); give gears.shaft_diameter")
     h = pump.casing.lateral_clearance
     limit = MAX_GAP_RATIO * min(mids)
     if not 0.0 < h <= limit:
@@ -192,7 +231,8 @@ def lp_problem(pump: PumpInput, tables: CycleTables | None = None, use_cache: bo
         outlet_volume=v_out, line_volume=v_line, line_area=math.pi * lp.line_diameter ** 2 / 4,
         load_area=load_area, cd_port=cd.port, cd_groove=cd.groove, cd_mesh=cd.mesh,
         cd_line=cd.line, cd_load=cd.load, transition_reynolds=lp.transition_reynolds,
-        density=oil.density, viscosity=oil.viscosity, eccentricity=eccentricity)
+        density=oil.density, viscosity=oil.viscosity, eccentricity=eccentricity,
+        **drain_inputs(pump, oil))
     net = build_network(pair, tables, inputs)
     return LPProblem(network=net, tables=tables, oil=oil,
                      initial_pressures=_initial_pressures(net, tables, pump), speed=omega,
@@ -305,7 +345,8 @@ def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True, work
 
 __all__ = ["COARSE_STEP", "DEFAULT_VOLUME_RATIO", "MASS_BALANCE_PROMISE", "MAX_GAP_RATIO",
            "NEWTON_ATTEMPTS", "NEWTON_LATER", "NEWTON_START", "NO_DELIVERY", "PRESSURE_MATCH",
-           "PRESSURE_MATCH_GIVEN_LOAD", "SUSPICIOUS_ETA", "SUSPICIOUS_ETA_ABOVE", "LPProblem",
-           "LPSolution", "LPSolverSettings", "accept_solution", "check_lp_inputs",
-           "derived_solution", "lp_budget", "lp_problem", "lp_result", "relief_groove_polygons",
-           "run_lp", "solve_lp", "solver_settings", "zero_pressure_pump"]
+           "PRESSURE_MATCH_GIVEN_LOAD", "STATED_BEARING_ECCENTRICITY", "SUSPICIOUS_ETA",
+           "SUSPICIOUS_ETA_ABOVE", "LPProblem", "LPSolution", "LPSolverSettings",
+           "accept_solution", "check_lp_inputs", "derived_solution", "drain_inputs", "lp_budget",
+           "lp_problem", "lp_result", "relief_groove_polygons", "run_lp", "solve_lp",
+           "solver_settings", "zero_pressure_pump"]
