@@ -35,6 +35,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from gearpump.config import load_pump_file
+from gearpump.fluid.flow_laws import gap_flows, opening_flows
 from gearpump.lp.cache import cached_cycle_tables
 from gearpump.lp.network import to_current_inverse
 from gearpump.parallel import all_cores
@@ -45,7 +46,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _rho(p, law):
-    """Vectorised density law of gearpump.numerics.hydraulic_network (constant-K kind)."""
+    """Vectorised density law of gearpump.fluid.density_kernel (constant-K kind)."""
     p = np.asarray(p, dtype=float)
     rho_r, p_r, k, p_f, k_c = law[1], law[2], law[3], law[5], law[6]
     q = np.maximum(p, p_f)
@@ -89,16 +90,16 @@ def reference_cycles(sol, p_start, cycles):
         ok = a >= 0
         a, b = a[ok], b[ok]
         dp = p[a] - p[b]
-        dpt = net.orifice_dpt[i + 1][ok]
-        q = k_or[i + 1][ok] * dp / np.sqrt(np.sqrt(dp * dp + dpt * dpt))
+        q = opening_flows(p[a], p[b], k_or[i + 1][ok], net.orifice_dpt[i + 1][ok],
+                          net.orifice_r[i + 1][ok])
         mdot = np.where(dp >= 0, rho[a], rho[b]) * q
         np.add.at(net_in, a, -mdot)
         np.add.at(net_in, b, mdot)
         a, b = net.linear_a[i + 1], net.linear_b[i + 1]
         ok = a >= 0
         a, b = a[ok], b[ok]
-        f = np.exp(-oil.pressure_viscosity * (0.5 * (p[a] + p[b]) - oil.reference_pressure))
-        q = net.linear_g[i + 1][ok] * f * (p[a] - p[b]) + net.linear_q0[i + 1][ok]
+        q = gap_flows(p[a], p[b], net.linear_g[i + 1][ok], net.linear_q0[i + 1][ok],
+                      oil.pressure_viscosity, oil.reference_pressure)
         mdot = np.where(q >= 0, rho[a], rho[b]) * q
         np.add.at(net_in, a, -mdot)
         np.add.at(net_in, b, mdot)
@@ -134,9 +135,8 @@ def eta_from_record(sol, record):
     p_b = sol.inlet_pressure if net.line_node >= 0 else sol.outlet_pressure
     a, b = net.orifice_a[:n, column], net.orifice_b[:n, column]
     p = np.concatenate([record, np.full((n, 2), p_b)], axis=1)
-    dp = p[np.arange(n), a] - p[np.arange(n), b]
-    dpt = net.orifice_dpt[:n, column]
-    q = sol.orifice_k[:n, column] * dp / np.sqrt(np.sqrt(dp * dp + dpt * dpt))
+    q = opening_flows(p[np.arange(n), a], p[np.arange(n), b], sol.orifice_k[:n, column],
+                      net.orifice_dpt[:n, column], net.orifice_r[:n, column])
     return float(q.mean()) / (sol.displacement * sol.speed / (2 * math.pi))
 
 

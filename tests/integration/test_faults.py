@@ -322,7 +322,7 @@ def test_an_unusable_cache_costs_one_warning_line(tmp_path):
 def test_no_writable_numba_cache_costs_one_warning_line(tmp_path):
     """numba's own failure ("cannot cache function ... no locator available") when no cache
     folder can be used: here only NUMBA_CACHE_DIR is allowed, and it is under /proc."""
-    code = ("from gearpump.numerics import hydraulic_network as h\n"
+    code = ("from gearpump.lp import integrator as h\n"
             "import gearpump.bearings.reynolds\n"
             "import numpy as np\n"
             "law = np.array([0.0, 850.0, 1e5, 1.5e9, 0.0, 1e3, 1e7])\n"

@@ -28,6 +28,7 @@ def small_tables(scale: float = 1.0) -> CycleTables:
         covered_arc=per_cv(), tip_sealed=per_cv(), tip_angle=per_cv(), space_angle=per_cv(),
         link_a=np.zeros((n, 2), dtype=np.int64), link_b=np.ones((n, 2), dtype=np.int64),
         link_width=rng.random((n, 2)), link_kind=np.zeros((n, 2), dtype=np.int64),
+        link_radius=rng.random((n, 2)),
         jump=np.zeros((n, z)), load=rng.random((n, z, 2, 3)),
         in_window=rng.random((n, z)) > 0.5, min_throat=rng.random(n),
         full_area=(2.0, 2.0), tip_land=(1e-3, 1e-3), mid_thickness=(2e-3, 2e-3))

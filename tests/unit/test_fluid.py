@@ -1,17 +1,10 @@
-"""Oil properties and flow laws against analytic limits and finite differences."""
+"""Oil properties against grade points and consistency (the flow laws: test_flow_laws.py)."""
 
 import math
 
 import numpy as np
 import pytest
 
-from gearpump.fluid.flow_laws import (
-    couette_poiseuille,
-    couette_poiseuille_derivative,
-    orifice,
-    orifice_derivative,
-    transition_pressure,
-)
 from gearpump.fluid.oil import (
     OILS,
     ROELANDS_PR,
@@ -20,43 +13,6 @@ from gearpump.fluid.oil import (
     dynamic_viscosity,
     kinematic_viscosity,
 )
-
-
-def test_orifice_tends_to_eqn31_and_is_laminar_near_zero():
-    area, cd, rho = 2e-6, 0.7, 860.0
-    pt = float(transition_pressure(area, cd, rho, 30e-6))
-    for dp in (30 * pt, 300 * pt, 3e6):
-        q31 = cd * area * math.sqrt(2 * dp / rho)
-        assert orifice(dp, area, cd, rho, pt) == pytest.approx(q31, rel=0.26 * (pt / dp) ** 2 + 1e-15)
-    dps = np.linspace(-3 * pt, 3 * pt, 101)
-    q = orifice(dps, area, cd, rho, pt)
-    np.testing.assert_allclose(q, -q[::-1], rtol=0, atol=1e-20)  # odd in the pressure drop
-    slope0 = cd * area * math.sqrt(2 / rho) / math.sqrt(pt)
-    assert orifice_derivative(0.0, area, cd, rho, pt) == pytest.approx(slope0, rel=1e-12)
-
-
-def test_orifice_derivative_against_finite_differences():
-    area, cd, rho, pt = 1e-6, 0.65, 870.0, 2.5e3
-    for dp in (-2e5, -pt, 0.0, 0.3 * pt, 4e4):
-        h = 1e-4 * max(abs(dp), pt)
-        fd = (orifice(dp + h, area, cd, rho, pt) - orifice(dp - h, area, cd, rho, pt)) / (2 * h)
-        assert orifice_derivative(dp, area, cd, rho, pt) == pytest.approx(fd, rel=1e-7)
-
-
-def test_transition_pressure_meets_the_transition_reynolds_number():
-    area, cd, rho, nu = 3e-6, 0.7, 850.0, 20e-6
-    pt = transition_pressure(area, cd, rho, nu, transition_reynolds=10.0)
-    d_h = math.sqrt(4 * area / math.pi)
-    v = cd * math.sqrt(2 * pt / rho)  # turbulent-law mean velocity at the transition
-    assert v * d_h / nu == pytest.approx(10.0, rel=1e-12)
-
-
-def test_couette_poiseuille_limits():
-    w, h, length, mu = 0.02, 20e-6, 3e-3, 0.03
-    q = couette_poiseuille(5e5, w, h, length, mu)
-    assert q == pytest.approx(w * h ** 3 * 5e5 / (12 * mu * length), rel=1e-14)
-    assert couette_poiseuille(0.0, w, h, length, mu, wall_speed=10.0) == pytest.approx(0.5 * w * h * 10.0)
-    assert couette_poiseuille_derivative(w, h, length, mu) == pytest.approx(q / 5e5, rel=1e-14)
 
 
 @pytest.mark.parametrize("name", sorted(OILS))

@@ -1,20 +1,16 @@
-"""The generic network integrator against a closed-form solution (no pump physics)."""
+"""The network integrator against a closed-form solution, and the block-arrow algebra."""
 
 import math
 
 import numpy as np
 import pytest
 
+from gearpump.lp.integrator import Branches, Fluid, StepControl, density, integrate_cycle
 from gearpump.numerics.hydraulic_network import (
     BlockLayout,
-    Branches,
-    Fluid,
-    StepControl,
-    _clear_blocks,
     _lu_solve_inplace,
-    _solve_block_arrow,
-    density,
-    integrate_cycle,
+    clear_blocks,
+    solve_block_arrow,
 )
 
 
@@ -43,7 +39,8 @@ def _one_volume(n_steps, bulk=1.6e9, conductance=1e-13, volume=1e-6, omega=100.0
     step = 1.0 / n_steps
     for c in range(cycles):
         integrate_cycle(p, m1, m2, c > 0, np.array([p_b]),
-                        Branches(vol, jump, empty_i, empty_i, empty_f, empty_f, la, lb, lg, lq),
+                        Branches(vol, jump, empty_i, empty_i, empty_f, empty_f, la, lb, lg, lq,
+                                 empty_f),
                         BlockLayout(np.array([0]), np.array([0]), np.array([[0]]),
                                     np.array([1]), np.array([0]), np.zeros(0, dtype=np.int64)),
                         Fluid(law, 860.0, 0.0, p0), StepControl(step, omega, 1e-5, 50, 2, 1e5),
@@ -105,10 +102,10 @@ def test_a_block_factorised_in_place_is_cleared_whole_for_the_next_iteration():
     jb = a[None, :, :].copy()
     r = rng.normal(size=m)
     dx = np.zeros(m)
-    _solve_block_arrow(jb, np.zeros((1, m, 0)), np.zeros((1, 0, m)), np.zeros((0, 0)), r,
+    solve_block_arrow(jb, np.zeros((1, m, 0)), np.zeros((1, 0, m)), np.zeros((0, 0)), r,
                        np.arange(m)[None, :], np.array([m]), np.array([band]),
                        np.zeros(0, dtype=np.int64), dx)
     assert np.allclose(dx, np.linalg.solve(a, r), rtol=1e-9, atol=1e-12)
     assert np.any(jb[0][(j - i > band)] != 0.0)      # the fill is really there
-    _clear_blocks(jb, np.array([m]), np.array([band]))
+    clear_blocks(jb, np.array([m]), np.array([band]))
     assert not np.any(jb)

@@ -35,11 +35,6 @@ LAYERS = (
 
 #: known upward imports: each one a debt for the next round, with its reason. Keep it short.
 ALLOWED_UPWARD = {
-    # the LP network integrator evaluates the oil's density law inline in its compiled Newton
-    # loop; next: pass the law in as a compiled callable, or move the integrator (whose
-    # orifice and laminar-gap branch laws are physics too) into lp/
-    ("gearpump.numerics.hydraulic_network", "gearpump.fluid.density_kernel"),
-    ("gearpump.numerics.hydraulic_network", "gearpump.fluid"),
     # kinematics returns a result object instead of data (issue 10 item 3, facade round)
     ("gearpump.kinematics.analysis", "gearpump.results.kinematics"),
     ("gearpump.kinematics.analysis", "gearpump.results"),

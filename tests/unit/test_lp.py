@@ -146,7 +146,7 @@ def test_cycle_tables_close_on_themselves_and_jumps_sum_to_zero():
 
 
 def test_analytic_jacobian_matches_finite_differences():
-    import gearpump.numerics.hydraulic_network as hn
+    import gearpump.lp.integrator as hn
 
     pump = load_pump_file(EXAMPLE, [COARSE])
     sol = solve_lp(pump, sequencing=False)
@@ -162,8 +162,8 @@ def test_analytic_jacobian_matches_finite_differences():
         cb = np.zeros((nb, bmax, nbord))
         db = np.zeros((nb, nbord, bmax))
         ee = np.zeros((nbord, nbord))
-        hn._branch_flows(5, pp, sol.oil.law, sol.oil.density, net.orifice_a, net.orifice_b,
-                         sol.orifice_k, net.orifice_dpt, net.linear_a, net.linear_b,
+        hn._branch_flows(5, pp, sol.oil.law, net.orifice_a, net.orifice_b,
+                         sol.orifice_k, net.orifice_dpt, net.orifice_r, net.linear_a, net.linear_b,
                          net.linear_g, net.linear_q0, sol.oil.pressure_viscosity,
                          sol.oil.reference_pressure, n_states, flows, True, net.node_block,
                          net.node_local, jb, cb, db, ee, 1.0)

@@ -18,16 +18,10 @@ import pytest
 from gearpump.config import load_pump_file
 from gearpump.errors import ConvergenceError
 from gearpump.lp import solver
+from gearpump.lp.integrator import Branches, Fluid, StepControl, density, integrate_cycle
 from gearpump.lp.postprocess import summarise
 from gearpump.lp.solver import LPSolverSettings, newton_budget, solve_periodic
-from gearpump.numerics.hydraulic_network import (
-    BlockLayout,
-    Branches,
-    Fluid,
-    StepControl,
-    density,
-    integrate_cycle,
-)
+from gearpump.numerics.hydraulic_network import BlockLayout
 from gearpump.studies.lp import lp_budget, lp_problem, solver_settings
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "ch3_table6.toml"
@@ -179,7 +173,7 @@ def test_integrate_cycle_spends_exactly_its_newton_limits(attempts):
     branches = Branches(np.full((n + 1, 1), 1e-6), np.zeros((n, 1)), empty_i, empty_i, empty_f,
                         empty_f, np.zeros((n + 1, 1), dtype=np.int64),
                         np.ones((n + 1, 1), dtype=np.int64), np.full((n + 1, 1), 1e-13),
-                        np.zeros((n + 1, 1)))
+                        np.zeros((n + 1, 1)), empty_f)
     layout = BlockLayout(np.array([0]), np.array([0]), np.array([[0]]), np.array([1]),
                          np.array([0]), np.zeros(0, dtype=np.int64))
     p = np.array([p0, p_b])

@@ -1,64 +1,207 @@
-"""Flow laws between control volumes (thesis Eqns 30-31), with their derivatives.
+"""The branch laws of the LP network, once: coefficients, compiled kernels, array wrappers.
 
-Couette-Poiseuille flow through a gap of width :math:`w`, height :math:`h`, length
-:math:`L`, one wall moving at :math:`u` (thesis Eqn 30):
+Every law exists here only; the network builder (:mod:`gearpump.lp.network`) computes its
+coefficients with the ``*_coefficient`` / ``*_resistance`` functions, the cycle integrator
+(:mod:`gearpump.lp.integrator`) and the post-processing (:func:`gearpump.lp.postprocess.
+branch_flows`) evaluate the flows with the same compiled kernels. A kernel returns
+``(Q, dQ/dP_a, dQ/dP_b)``: the volume flow [m^3/s] from end *a* to end *b* and its
+derivatives [m^3/(s Pa)]. docs/flow-laws.md derives every law.
 
-.. math:: Q = \\frac{w h^3}{12\\mu}\\frac{\\Delta P}{L} + \\frac{w h u}{2}
+Laws (``dp = P_a - P_b`` [Pa]):
 
-Orifice (thesis Eqn 31), :math:`Q = C_d A\\sqrt{2|\\Delta P|/\\rho}\\,\\mathrm{sign}\\,\\Delta P`,
-has an infinite derivative at :math:`\\Delta P = 0`. It is regularised by a laminar branch
-below a transition pressure :math:`\\Delta P_t` (the critical-flow-number idea of Merritt,
-*Hydraulic Control Systems*, 1967, §3.4), in the smooth form
-
-.. math:: Q = C_d A \\sqrt{2/\\rho}\\;\\frac{\\Delta P}{(\\Delta P^2 + \\Delta P_t^2)^{1/4}}
-
-which tends to Eqn 31 for :math:`|\\Delta P| \\gg \\Delta P_t` (relative error
-:math:`\\tfrac14(\\Delta P_t/\\Delta P)^2`) and is laminar (linear) near zero, with the finite
-slope :math:`C_d A\\sqrt{2/\\rho}\\,\\Delta P_t^{-1/2}`. :math:`\\Delta P_t` follows from a
-transition Reynolds number :math:`Re_t` of the orifice, hydraulic diameter
-:math:`d_h = \\sqrt{4A/\\pi}`:
-:math:`\\Delta P_t = \\tfrac{\\rho}{2}\\left(\\tfrac{Re_t\\,\\nu}{C_d\\,d_h}\\right)^2`.
+- regularised orifice (thesis Eqn 31; Merritt 1967 §3.4 for the laminar branch),
+  :math:`Q = k\\,\\Delta P/(\\Delta P^2+\\Delta P_t^2)^{1/4}`, :math:`k = C_d A\\sqrt{2/\\rho}`,
+  :math:`\\Delta P_t = \\tfrac{\\rho}{2}(Re_t\\,\\nu/(C_d d_h))^2`: ports, line, load, axial;
+- gap-orifice series law (Idelchik, *Handbook of Hydraulic Resistance*, 1986, Ch. 4: a
+  laminar friction term in series with the local loss; Wu, Burton, Schoenau & Bitner,
+  *J. Dyn. Sys. Meas. Control* 124 (2002) for orifices at low Reynolds number):
+  :math:`\\Delta P = R\\,Q + Q|Q|/k^2`, solved in closed form
+  :math:`Q = 2\\Delta P/(R + \\sqrt{R^2 + 4|\\Delta P|/k^2})`, slope
+  :math:`dQ/d\\Delta P = 1/\\sqrt{R^2 + 4|\\Delta P|/k^2}` (= 1/R at 0); the laminar
+  resistance *R* comes from the opening's geometry:
+  :func:`cylinder_gap_resistance` (a throat between two convex flanks, lubrication theory)
+  or :func:`slit_resistance` (a slit aperture in a thin wall, Hasimoto 1958): mesh links and
+  groove overlaps;
+- laminar gap (thesis Eqn 30) with the Barus viscosity at the mean gap pressure,
+  :math:`Q = g\\,e^{-\\alpha(\\bar P - P_{ref})}\\Delta P + q_0`,
+  :math:`g = w h^3/(12\\mu_{ref} L)` (:func:`slot_conductance`) and the shear flow
+  :math:`q_0` (:func:`shear_flow`, :func:`disk_shear_flow`): tip and lateral gaps.
 
 Units: [m], [m^2], [Pa], [Pa s], [kg/m^3], flows [m^3/s].
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
+
+#: the minimum-gap cylinder approximation: integral of (1 + u^2)^(-3) du over the real line
+#: divided by pi, i.e. int dx / (h0 + x^2/(2 R_e))^3 = (3 pi / 8) sqrt(2 R_e) / h0^(5/2)
+CYLINDER_FACTOR = 3.0 * math.pi / 8.0
 
 
-def couette_poiseuille(delta_p, width, height, length, viscosity, wall_speed=0.0):
-    """Gap flow [m^3/s] from the high to the low side for ``delta_p`` = upstream - downstream
-    [Pa]; the moving wall drags fluid in its direction at ``wall_speed`` [m/s]."""
-    return (width * height ** 3 / (12.0 * viscosity) * np.asarray(delta_p) / length
-            + 0.5 * width * height * wall_speed)
+# --- coefficients (numpy, used by the network builder) ------------------------------------------
+
+def orifice_coefficient(discharge_coefficient, area, density):
+    """:math:`k = C_d A\\sqrt{2/\\rho}` [m^3/(s Pa^0.5)] of an orifice of ``area`` [m^2]
+    (thesis Eqn 31), for ``density`` [kg/m^3]."""
+    return discharge_coefficient * np.asarray(area, dtype=float) * math.sqrt(2.0 / density)
 
 
-def couette_poiseuille_derivative(width, height, length, viscosity):
-    """:math:`\\partial Q/\\partial \\Delta P` [m^3/(s Pa)] of the gap flow (constant)."""
+def transition_pressure(transition_reynolds, kinematic_viscosity, discharge_coefficient,
+                        hydraulic_diameter, density):
+    """:math:`\\Delta P_t = \\tfrac{\\rho}{2}(Re_t\\,\\nu/(C_d d_h))^2` [Pa]: the pressure
+    drop at which the orifice jet (velocity :math:`C_d\\sqrt{2\\Delta P/\\rho}`) reaches the
+    transition Reynolds number on the hydraulic diameter ``hydraulic_diameter`` [m]
+    (floored at 1e-12 m). ``kinematic_viscosity`` [m^2/s], ``density`` [kg/m^3]."""
+    vel = (transition_reynolds * kinematic_viscosity
+           / (discharge_coefficient * np.maximum(hydraulic_diameter, 1e-12)))
+    return 0.5 * density * vel * vel
+
+
+def slot_conductance(width, height, length, viscosity):
+    """Poiseuille conductance :math:`w h^3/(12\\mu L)` [m^3/(s Pa)] of a gap of ``width``,
+    ``height`` and ``length`` [m] (thesis Eqn 30, pressure term), ``viscosity`` [Pa s]."""
     return width * height ** 3 / (12.0 * viscosity * length)
 
 
-def transition_pressure(area, discharge_coefficient, density, kinematic_viscosity,
-                        transition_reynolds=10.0):
-    """:math:`\\Delta P_t` [Pa] of an orifice of ``area`` [m^2] at the transition Reynolds
-    number (default 10, the laminar-to-turbulent range of small orifices, Borghi 2009)."""
-    d_h = np.sqrt(4.0 * np.asarray(area, dtype=float) / np.pi)
-    velocity = transition_reynolds * kinematic_viscosity / np.maximum(d_h, 1e-30)
-    return 0.5 * density * (velocity / discharge_coefficient) ** 2
+def shear_flow(width, height, wall_speed):
+    """Couette flow :math:`w h u/2` [m^3/s] of a gap of ``width`` x ``height`` [m] with one
+    wall moving at ``wall_speed`` [m/s] (thesis Eqn 30, shear term)."""
+    return 0.5 * width * height * wall_speed
 
 
-def orifice(delta_p, area, discharge_coefficient, density, transition_pressure_pa):
-    """Regularised orifice flow [m^3/s] (sign of ``delta_p``)."""
-    dp = np.asarray(delta_p, dtype=float)
-    k = discharge_coefficient * np.asarray(area) * np.sqrt(2.0 / density)
-    return k * dp / (dp * dp + transition_pressure_pa ** 2) ** 0.25
+def disk_shear_flow(height, angular_speed, outer_radius, inner_radius):
+    """Couette flow [m^3/s] across a radial line from ``inner_radius`` to ``outer_radius``
+    [m] of a face gap of ``height`` [m] whose wall turns at ``angular_speed`` [rad/s]:
+    :math:`\\int_{r_i}^{r_o}\\tfrac12 h\\,\\omega r\\,dr = h\\omega(r_o^2-r_i^2)/4`."""
+    return height * angular_speed * (outer_radius ** 2 - inner_radius ** 2) / 4.0
 
 
-def orifice_derivative(delta_p, area, discharge_coefficient, density, transition_pressure_pa):
-    """:math:`\\partial Q/\\partial\\Delta P` [m^3/(s Pa)] of :func:`orifice`:
-    :math:`k (\\Delta P^2/2 + \\Delta P_t^2)/(\\Delta P^2 + \\Delta P_t^2)^{5/4}`."""
-    dp = np.asarray(delta_p, dtype=float)
-    k = discharge_coefficient * np.asarray(area) * np.sqrt(2.0 / density)
-    s = dp * dp + transition_pressure_pa ** 2
-    return k * (0.5 * dp * dp + transition_pressure_pa ** 2) / s ** 1.25
+def cylinder_gap_resistance(min_gap, equivalent_radius, width, viscosity):
+    """Laminar resistance [Pa s/m^3] of the gap between two convex cylinders (a mesh throat
+    between two flanks), lubrication theory with the film
+    :math:`h(x) = h_0 + x^2/(2R_e)` of width ``width`` [m]:
+
+    .. math:: R = \\frac{12\\mu}{b}\\int_{-\\infty}^{\\infty}\\frac{dx}{h(x)^3}
+              = \\frac{12\\mu}{b}\\,\\frac{3\\pi}{8}\\,\\frac{\\sqrt{2R_e}}{h_0^{5/2}}
+
+    (the minimum-gap cylinder approximation of roller-bearing lubrication, e.g. Hamrock,
+    Schmid & Jacobson, *Fundamentals of Fluid Film Lubrication*, 2004, Ch. 7 for the
+    integral). ``min_gap`` h_0 and ``equivalent_radius`` :math:`R_e = R_1R_2/(R_1+R_2)` [m]."""
+    h0 = np.asarray(min_gap, dtype=float)
+    return (12.0 * viscosity * CYLINDER_FACTOR * np.sqrt(2.0 * np.asarray(equivalent_radius))
+            / (np.asarray(width) * h0 ** 2.5))
+
+
+def slit_resistance(slit_width, slit_length, viscosity):
+    """Stokes resistance [Pa s/m^3] of a slit aperture of width ``slit_width`` s and length
+    ``slit_length`` l [m] in a thin wall: :math:`Q = \\pi s^2 l\\,\\Delta P/(32\\mu)`
+    (Hasimoto, *J. Phys. Soc. Japan* 13, 1958; per unit length :math:`\\pi a^2\\Delta P/8\\mu`
+    with the half-width a = s/2)."""
+    s = np.asarray(slit_width, dtype=float)
+    return 32.0 * viscosity / (math.pi * s * s * np.asarray(slit_length))
+
+
+def orifice_coefficient_for_flow(flow, pressure_drop, transition_pressure_pa):
+    """The coefficient *k* [m^3/(s Pa^0.5)] for which the regularised orifice passes ``flow``
+    [m^3/s] at ``pressure_drop`` [Pa] (inverse of :func:`orifice_flow`)."""
+    return flow * (pressure_drop ** 2 + transition_pressure_pa ** 2) ** 0.25 / pressure_drop
+
+
+# --- compiled kernels (the integrator's inner loop) ---------------------------------------------
+
+@njit(cache=True)
+def orifice_flow(pa, pb, k, dpt):
+    """Regularised orifice: :math:`Q = k\\Delta P/(\\Delta P^2+\\Delta P_t^2)^{1/4}` and
+    :math:`dQ/d\\Delta P = k(\\Delta P^2/2+\\Delta P_t^2)/(\\Delta P^2+\\Delta P_t^2)^{5/4}`;
+    pressures [Pa], ``k`` [m^3/(s Pa^0.5)], ``dpt`` [Pa]. Returns (Q, dQ/dpa, dQ/dpb)."""
+    dp = pa - pb
+    t2 = dpt * dpt
+    s = dp * dp + t2
+    s4 = math.sqrt(math.sqrt(s))
+    dq = k * (0.5 * dp * dp + t2) / (s * s4)
+    return k * dp / s4, dq, -dq
+
+
+@njit(cache=True)
+def gap_orifice_flow(pa, pb, k, r):
+    """Series gap-orifice law :math:`\\Delta P = R Q + Q|Q|/k^2`:
+    :math:`Q = 2\\Delta P/(R + S)`, :math:`dQ/d\\Delta P = 1/S`,
+    :math:`S = \\sqrt{R^2 + 4|\\Delta P|/k^2}`; ``k`` [m^3/(s Pa^0.5)], ``r`` > 0
+    [Pa s/m^3]. Returns (Q, dQ/dpa, dQ/dpb)."""
+    dp = pa - pb
+    s = math.sqrt(r * r + 4.0 * abs(dp) / (k * k))
+    return 2.0 * dp / (r + s), 1.0 / s, -1.0 / s
+
+
+@njit(cache=True)
+def opening_flow(pa, pb, k, dpt, r):
+    """The law of an orifice column: the gap-orifice law where it has a laminar resistance
+    ``r`` > 0, else the regularised orifice with ``dpt``. Returns (Q, dQ/dpa, dQ/dpb)."""
+    if r > 0.0:
+        return gap_orifice_flow(pa, pb, k, r)
+    return orifice_flow(pa, pb, k, dpt)
+
+
+@njit(cache=True)
+def gap_flow(pa, pb, g, q0, alpha, p_ref):
+    """Laminar gap with the Barus viscosity :math:`\\mu_{ref}e^{\\alpha(\\bar P-P_{ref})}` at
+    the mean pressure :math:`\\bar P = (P_a+P_b)/2`: :math:`Q = g f\\Delta P + q_0`,
+    :math:`f = e^{-\\alpha(\\bar P-P_{ref})}`; ``g`` [m^3/(s Pa)] at :math:`\\mu_{ref}`,
+    ``q0`` [m^3/s], ``alpha`` [1/Pa], ``p_ref`` [Pa]. Returns (Q, dQ/dpa, dQ/dpb)."""
+    pm = 0.5 * (pa + pb)
+    f = math.exp(-alpha * (pm - p_ref))
+    dp = pa - pb
+    shear = 0.5 * alpha * g * f * dp     # d f/d P_a = d f/d P_b = -alpha f / 2
+    return g * f * dp + q0, g * f - shear, -g * f - shear
+
+
+# --- the same kernels over arrays (post-processing, tests) --------------------------------------
+
+@njit(cache=True)
+def _opening_flows(pa, pb, k, dpt, r, valid, out):
+    for i in range(pa.shape[0]):
+        if valid[i]:
+            out[i] = opening_flow(pa[i], pb[i], k[i], dpt[i], r[i])[0]
+        else:
+            out[i] = 0.0
+
+
+@njit(cache=True)
+def _gap_flows(pa, pb, g, q0, alpha, p_ref, valid, out):
+    for i in range(pa.shape[0]):
+        if valid[i]:
+            out[i] = gap_flow(pa[i], pb[i], g[i], q0[i], alpha, p_ref)[0]
+        else:
+            out[i] = 0.0
+
+
+def _flat(*arrays):
+    shape = np.broadcast_shapes(*(np.shape(a) for a in arrays))
+    return shape, [np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), shape)).ravel()
+                   for a in arrays]
+
+
+def opening_flows(pa, pb, k, dpt, r, valid=True):
+    """:func:`opening_flow` element-wise over arrays [m^3/s] (0 where not ``valid``)."""
+    shape, (pa, pb, k, dpt, r, v) = _flat(pa, pb, k, dpt, r, valid)
+    out = np.empty(pa.size)
+    _opening_flows(pa, pb, k, dpt, r, v != 0.0, out)
+    return out.reshape(shape)
+
+
+def gap_flows(pa, pb, g, q0, alpha, p_ref, valid=True):
+    """:func:`gap_flow` element-wise over arrays [m^3/s] (0 where not ``valid``)."""
+    shape, (pa, pb, g, q0, v) = _flat(pa, pb, g, q0, valid)
+    out = np.empty(pa.size)
+    _gap_flows(pa, pb, g, q0, float(alpha), float(p_ref), v != 0.0, out)
+    return out.reshape(shape)
+
+
+__all__ = ["CYLINDER_FACTOR", "cylinder_gap_resistance", "disk_shear_flow", "gap_flow",
+           "gap_flows", "gap_orifice_flow", "opening_flow", "opening_flows", "orifice_coefficient",
+           "orifice_coefficient_for_flow", "orifice_flow", "shear_flow", "slit_resistance",
+           "slot_conductance", "transition_pressure"]

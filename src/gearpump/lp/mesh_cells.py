@@ -19,7 +19,9 @@ curves and handed over between the CVs (:func:`gearpump.lp.tables.volume_jumps`)
 
 Connections found per frame (areas are per unit facewidth, i.e. lengths [m]):
 
-- throat: the two CVs on either side of a cut throat, width = throat length;
+- throat: the two CVs on either side of a cut throat, width = throat length, and the
+  equivalent radius :math:`R_e = \\rho_1\\rho_2/(\\rho_1+\\rho_2)` of the two flanks at its
+  ends (:func:`throat_radius`; the gap law of :mod:`gearpump.fluid.flow_laws`);
 - interface: two CVs of one open segment that share a boundary, width = its length;
 - port: CV boundary on a tip-circle arc inside a casing port (outside the other tip circle);
 - relief groove: CV area overlapping a groove outline (a plate area [m^2]).
@@ -47,7 +49,7 @@ class FrameCells:
     """CVs and connections of one frame; CV keys are ``(gear, local space index)``."""
 
     area: dict                      # (g, s) -> transverse area [m^2]
-    throats: list                   # [((g, s), (g, s), width [m])]
+    throats: list                   # [((g, s), (g, s), width [m], equivalent radius [m])]
     interfaces: list                # [((g, s), (g, s), length [m])]
     port_length: dict               # (g, s) -> (outlet [m], inlet [m])
     groove_area: dict               # (g, s) -> (outlet groove [m^2], inlet groove [m^2])
@@ -113,6 +115,21 @@ def _throat_lines(tpl: MeshTemplates, theta1: float, pairs) -> list:
         c = np.asarray(line.coords)
         out.append((k, j, float(line.length), c))
     return out
+
+
+def throat_radius(pair, ends) -> float:
+    """Equivalent radius [m] :math:`R_e = \\rho_1\\rho_2/(\\rho_1+\\rho_2)` of the two flanks
+    at the ends ``ends`` (2, 2) [m] (pump frame: gear 1 end first) of a throat. The radius of
+    curvature of an involute at radius r is its distance along the line of action from the
+    base-circle tangent point, :math:`\\rho = \\sqrt{r^2 - r_b^2}` (Litvin & Fuentes, *Gear
+    Geometry and Applied Theory*, 2004, §10.3); an end on the fillet or the tip rounding is
+    given the involute value at its radius (0 below the base circle)."""
+    rho = []
+    for g, centre in ((0, (0.0, 0.0)), (1, (pair.center_distance, 0.0))):
+        r = math.hypot(ends[g][0] - centre[0], ends[g][1] - centre[1])
+        rho.append(math.sqrt(max(r * r - pair.base_radius[g] ** 2, 0.0)))
+    total = rho[0] + rho[1]
+    return rho[0] * rho[1] / total if total > 0.0 else 0.0
 
 
 def _space_sector(tpl: MeshTemplates, gear: int, s: int, rotation: float) -> Polygon:
@@ -252,6 +269,7 @@ def analyse_frame(tpl: MeshTemplates, theta1: float, arcs: dict,
         if width <= seal:
             continue
         open_widths.append(width)
+        r_e = throat_radius(pair, c)
         mid = 0.5 * (c[0] + c[1])
         d = (c[1] - c[0]) / width
         n = np.array([-d[1], d[0]])
@@ -261,7 +279,7 @@ def analyse_frame(tpl: MeshTemplates, theta1: float, arcs: dict,
             hit = np.flatnonzero(shapely.contains(rgeoms, probe))
             sides.append(rkeys[hit[0]] if len(hit) else None)
         if sides[0] is not None and sides[1] is not None and sides[0] != sides[1]:
-            throats.append((sides[0], sides[1], width))
+            throats.append((sides[0], sides[1], width, r_e))
     # interfaces: CVs sharing a boundary inside one open segment
     interfaces = []
     by_part: dict = {}

@@ -34,9 +34,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gearpump.fluid.flow_laws import (
+    cylinder_gap_resistance,
+    disk_shear_flow,
+    orifice_coefficient,
+    shear_flow,
+    slit_resistance,
+    slot_conductance,
+    transition_pressure,
+)
 from gearpump.geometry.gear_pair import GearPair
+from gearpump.lp.integrator import Branches
 from gearpump.lp.tables import CycleTables
-from gearpump.numerics.hydraulic_network import BlockLayout, Branches
+from gearpump.numerics.hydraulic_network import BlockLayout
 
 #: a tip land shorter than this fraction of its length under the bore does not seal [-]
 MIN_SEALED_FRACTION = 0.02
@@ -44,7 +54,7 @@ MIN_SEALED_FRACTION = 0.02
 
 @dataclass(frozen=True)
 class LPNetwork:
-    """Arrays for :func:`gearpump.numerics.hydraulic_network.integrate_cycle` plus labels."""
+    """Arrays for :func:`gearpump.lp.integrator.integrate_cycle` plus labels."""
 
     n_slices: int
     cvs_per_slice: int
@@ -77,13 +87,15 @@ class LPNetwork:
     node_block: np.ndarray
     node_local: np.ndarray
     slice_width: np.ndarray
+    orifice_r: np.ndarray       # (n + 1, M) laminar resistance [Pa s/m^3]; 0: regularised orifice
 
     def branches(self, orifice_k: np.ndarray | None = None) -> Branches:
         """The volumes and branch tables packed for the integrator; ``orifice_k`` replaces
         the orifice coefficients (a sized load orifice), default this network's."""
         return Branches(self.volume, self.jump, self.orifice_a, self.orifice_b,
                         self.orifice_k if orifice_k is None else orifice_k, self.orifice_dpt,
-                        self.linear_a, self.linear_b, self.linear_g, self.linear_q0)
+                        self.linear_a, self.linear_b, self.linear_g, self.linear_q0,
+                        self.orifice_r)
 
     def layout(self) -> BlockLayout:
         """The block-arrow layout packed for the integrator."""
@@ -160,20 +172,23 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
     h_lat = inp.lateral_clearance
 
     def k_and_dpt(area, cd, dh):
-        area = np.asarray(area, dtype=float)
-        k = cd * area * math.sqrt(2.0 / rho)
-        vel = inp.transition_reynolds * nu / (cd * np.maximum(dh, 1e-12))
-        return k, 0.5 * rho * vel * vel
+        return (orifice_coefficient(cd, area, rho),
+                transition_pressure(inp.transition_reynolds, nu, cd, dh, rho))
 
+    # a groove edge crosses a tooth space over the space width at mid height [m]
+    gear_of = np.array([0] * z1 + [1] * z2)
+    space_width = [2 * math.pi * 0.5 * (ra[g] + rf[g]) / (z1, z2)[g] - tables.mid_thickness[g]
+                   for g in (0, 1)]
+    edge = np.where(gear_of == 0, space_width[0], space_width[1])[None, :]
     volume = np.zeros((n, n_states))
     jump = np.zeros((n, n_states))
     volume[:, outlet] = inp.outlet_volume
     if line >= 0:
         volume[:, line] = inp.line_volume
     ocols = []   # per column: (a (n,), b (n,), k (n,), dpt (n,), kind)
+    rcols = {}   # column -> laminar resistance (n,) [Pa s/m^3] of a gap-orifice column
     lcols = []   # per column: (a, b, g, q0, kind)
     frames = np.arange(n)
-    gear_of = np.array([0] * z1 + [1] * z2)
     local_of = np.concatenate([np.arange(z1), np.arange(z2)])
     for sl, shift in enumerate(inp.slice_shifts):
         frame_t = (frames + shift) % n                 # transverse frame of this slice
@@ -217,9 +232,11 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
                                         ("inlet", inlet, tables.groove_inlet)):
                 area = plates * overlap[rows, col]
                 k, dpt = k_and_dpt(area, inp.cd_groove, np.sqrt(4 * area / math.pi))
+                r = _groove_resistance(area, plates * edge, inp.viscosity)
                 code = ORIFICE_KINDS.index("groove_" + side)
                 for q in range(zc):
                     if np.any(area[:, q] > 0):
+                        rcols[len(ocols)] = r[:, q]
                         ocols.append((states[:, q], np.full(n, node), k[:, q], dpt[:, q], code))
         # lateral grooves (plate 1)
         if sl == 0:
@@ -229,9 +246,11 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
                 code = ORIFICE_KINDS.index("groove_" + groove.side)
                 area = _lateral_groove_area(pair, tables, g, groove, rows, col)
                 k, dpt = k_and_dpt(area, inp.cd_groove, np.sqrt(4 * area / math.pi))
+                r = _groove_resistance(area, edge, inp.viscosity)
                 cols_g = range(z1) if g == 0 else range(z1, zc)
                 for q in cols_g:
                     if np.any(area[:, q] > 0):
+                        rcols[len(ocols)] = r[:, q]
                         ocols.append((states[:, q], np.full(n, node), k[:, q], dpt[:, q], code))
         # mesh links, from transverse labels back to state labels
         la, lb, lw = tables.link_a[frame_t], tables.link_b[frame_t], tables.link_width[frame_t]
@@ -244,7 +263,10 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
         sa, sb = state_of(la), state_of(lb)
         area = b_l * lw
         k, dpt = k_and_dpt(area, inp.cd_mesh, 2.0 * lw)
+        r = _mesh_resistance(lw, tables.link_radius[frame_t], tables.link_kind[frame_t], b_l,
+                             inp.viscosity)
         for c in range(la.shape[1]):
+            rcols[len(ocols)] = np.where(sa[:, c] >= 0, r[:, c], 0.0)
             ocols.append((sa[:, c], sb[:, c], np.where(sa[:, c] >= 0, k[:, c], 0.0), dpt[:, c],
                           ORIFICE_KINDS.index("mesh")))
         # tip and lateral gaps: leading space a, trailing space b (gear frame: casing moves back)
@@ -258,15 +280,15 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
             land = tables.tip_land[g]
             active = sealed > MIN_SEALED_FRACTION * land
             h = h_tooth[:, q]
-            g_tip = np.where(active, b_l * h ** 3 / (12.0 * inp.viscosity
-                                                      * np.maximum(sealed, 1e-12)), 0.0)
-            q_tip = np.where(active, 0.5 * b_l * h * omega[g] * ra[g] * sealed / land, 0.0)
+            g_tip = np.where(active, slot_conductance(b_l, h, np.maximum(sealed, 1e-12),
+                                                      inp.viscosity), 0.0)
+            q_tip = np.where(active, shear_flow(b_l, h, omega[g] * ra[g] * sealed / land), 0.0)
             lcols.append((np.full(n, ahead), np.full(n, base + q), g_tip, q_tip,
                           LINEAR_KINDS.index("tip")))
             if faces:
-                g_lat = (faces * (ra[g] - rf[g]) * h_lat ** 3
-                         / (12.0 * inp.viscosity * tables.mid_thickness[g]))
-                q_lat = faces * h_lat * omega[g] * (ra[g] ** 2 - rf[g] ** 2) / 4.0
+                g_lat = slot_conductance(faces * (ra[g] - rf[g]), h_lat,
+                                         tables.mid_thickness[g], inp.viscosity)
+                q_lat = disk_shear_flow(faces * h_lat, omega[g], ra[g], rf[g])  # faces in parallel
                 lcols.append((np.full(n, ahead), np.full(n, base + q), np.full(n, g_lat),
                               np.full(n, q_lat), LINEAR_KINDS.index("lateral")))
     # helical slices: each tooth space is one channel along the axis; neighbouring slices of
@@ -295,6 +317,9 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
     odpt = np.stack([c[3] for c in ocols], axis=1).astype(float)
     okind = np.array([c[4] for c in ocols], dtype=np.int64)[None, :].repeat(n, axis=0)
     oa = np.where(ok > 0, oa, -1)
+    orr = np.zeros_like(ok)
+    for c, r in rcols.items():
+        orr[:, c] = r
     la_ = np.stack([c[0] for c in lcols], axis=1).astype(np.int64)
     lb_ = np.stack([c[1] for c in lcols], axis=1).astype(np.int64)
     lg = np.stack([c[2] for c in lcols], axis=1).astype(float)
@@ -315,6 +340,7 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
     ob = np.vstack([ob, to_current(ob[0])[None, :]])
     ok = np.vstack([ok, ok[:1]])
     odpt = np.vstack([odpt, odpt[:1]])
+    orr = np.vstack([orr, orr[:1]])
     okind = np.vstack([okind, okind[:1]])
     la_ = np.vstack([la_, to_current(la_[0])[None, :]])
     lb_ = np.vstack([lb_, to_current(lb_[0])[None, :]])
@@ -340,7 +366,33 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
                      line_column=line_column, block_nodes=block_nodes, block_size=block_size,
                      block_band=block_band,
                      border_nodes=border, node_block=node_block, node_local=node_local,
-                     slice_width=np.full(ns, b_l))
+                     slice_width=np.full(ns, b_l), orifice_r=orr)
+
+
+def _mesh_resistance(width, radius, kind, slice_width, viscosity):
+    """Laminar resistance [Pa s/m^3] of the mesh links (n, M): a throat (kind 0) is the gap
+    between two convex flanks, :func:`~gearpump.fluid.flow_laws.cylinder_gap_resistance` with
+    h_0 = its width and R_e = max(flank radius, h_0) (a sharp corner still has a film of
+    the gap's own size); an interface (kind 1) is a slit aperture of the same width across
+    the slice, :func:`~gearpump.fluid.flow_laws.slit_resistance`. 0 where no link."""
+    width = np.asarray(width, dtype=float)
+    live = width > 0.0
+    h = np.where(live, width, 1.0)
+    throat = cylinder_gap_resistance(h, np.maximum(radius, h), slice_width, viscosity)
+    interface = slit_resistance(h, slice_width, viscosity)
+    return np.where(live, np.where(kind == 0, throat, interface), 0.0)
+
+
+def _groove_resistance(area, edge_length, viscosity):
+    """Laminar resistance [Pa s/m^3] of a groove overlap of ``area`` [m^2]: a slit aperture
+    of length ``edge_length`` [m] (the groove edge across the space) and width
+    area / edge_length (:func:`~gearpump.fluid.flow_laws.slit_resistance`); 0 where no
+    overlap."""
+    area = np.asarray(area, dtype=float)
+    edge_length = np.broadcast_to(edge_length, area.shape)
+    live = area > 0.0
+    s = np.where(live, area, 1.0) / edge_length
+    return np.where(live, slit_resistance(s, edge_length, viscosity), 0.0)
 
 
 def banded_order(n_nodes: int, branch_pairs) -> tuple[np.ndarray, int]:

@@ -1,8 +1,8 @@
 """Post-processing of a periodic LP solution: branch flows, delivery, ripple, leakage paths.
 
 Pure numpy over the mesh cycle recorded by :func:`gearpump.studies.lp.solve_lp`; flows are
-volume flows [m^3/s] evaluated with the branch laws of
-:mod:`gearpump.numerics.hydraulic_network` (same formulas, vectorised).
+volume flows [m^3/s] evaluated with the compiled branch laws of
+:mod:`gearpump.fluid.flow_laws` that the integrator calls.
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from gearpump.fluid.flow_laws import gap_flows, opening_flows
 from gearpump.lp.network import LINEAR_KINDS, ORIFICE_KINDS
 
 
@@ -20,20 +21,18 @@ def branch_flows(sol):
     n = sol.tables.n_steps
     p_all = np.concatenate([sol.pressures, np.tile(_boundary_pressures(sol), (n, 1))], axis=1)
     oa, ob = net.orifice_a[:n], net.orifice_b[:n]
-    k = sol.orifice_k[:n]
-    dpt = net.orifice_dpt[:n]
     rows = np.arange(n)[:, None]
     valid = oa >= 0
     pa = p_all[rows, np.where(valid, oa, 0)]
     pb = p_all[rows, np.where(valid, ob, 0)]
-    dp = pa - pb
-    q_or = np.where(valid, k * dp / np.sqrt(np.sqrt(dp * dp + dpt * dpt)), 0.0)
+    q_or = opening_flows(pa, pb, sol.orifice_k[:n], net.orifice_dpt[:n], net.orifice_r[:n],
+                         valid)
     la, lb = net.linear_a[:n], net.linear_b[:n]
     lvalid = la >= 0
     pa = p_all[rows, np.where(lvalid, la, 0)]
     pb = p_all[rows, np.where(lvalid, lb, 0)]
-    f = np.exp(-sol.oil.pressure_viscosity * (0.5 * (pa + pb) - sol.oil.reference_pressure))
-    q_lin = np.where(lvalid, net.linear_g[:n] * f * (pa - pb) + net.linear_q0[:n], 0.0)
+    q_lin = gap_flows(pa, pb, net.linear_g[:n], net.linear_q0[:n], sol.oil.pressure_viscosity,
+                      sol.oil.reference_pressure, lvalid)
     return q_or, q_lin
 
 

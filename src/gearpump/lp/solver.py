@@ -1,7 +1,7 @@
 """The periodic LP driver: cycle loop, grid sequencing, load sizing, Newton limits, acceptance.
 
 The model side (:mod:`gearpump.lp.network`) assembles an :class:`LPProblem`; this module runs
-it to the periodic steady state with :func:`gearpump.numerics.hydraulic_network.integrate_cycle`
+it to the periodic steady state with :func:`gearpump.lp.integrator.integrate_cycle`
 and returns an :class:`LPSolution`. Every number it reads comes from one frozen
 :class:`LPSolverSettings` (built from a pump file by
 :func:`gearpump.studies.lp.solver_settings`); it imports no configuration object.
@@ -22,10 +22,11 @@ import numpy as np
 from gearpump.budget import check_time
 from gearpump.errors import ConvergenceError, InputError
 from gearpump.fluid.density_kernel import density as rho_of
+from gearpump.fluid.flow_laws import orifice_coefficient_for_flow
 from gearpump.fluid.properties import OilState
+from gearpump.lp.integrator import Fluid, StepControl, integrate_cycle
 from gearpump.lp.network import LPNetwork
 from gearpump.lp.tables import CycleTables, cycle_frames, relabel_next_cycle
-from gearpump.numerics.hydraulic_network import Fluid, StepControl, integrate_cycle
 
 #: the promise of an LP result: mass balance error over the last cycle at most this [-]
 MASS_BALANCE_PROMISE = 1e-6
@@ -247,7 +248,7 @@ def _run_cycles(problem: LPProblem, settings: LPSolverSettings, initial, initial
             mdot = float(np.mean(flow_record[:, 1]))
             rho_line = rho_of(mean_line, law)[0]
             dpt = net.orifice_dpt[0, net.load_column]
-            k_new = (mdot / rho_line) * (dp_nominal ** 2 + dpt ** 2) ** 0.25 / dp_nominal
+            k_new = orifice_coefficient_for_flow(mdot / rho_line, dp_nominal, dpt)
             if k_new > 0.0:   # under-relaxed: the load and the line volumes form a loop
                 a = settings.load_relaxation
                 ok[:, net.load_column] = (1.0 - a) * ok[0, net.load_column] + a * k_new

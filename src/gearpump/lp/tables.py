@@ -16,7 +16,8 @@ spaces first, then gear-2 spaces, in the frame's local numbering):
   layer above it belongs to the CV);
 - ``tip_sealed``: length of the tip land of the tooth on the space's leading side that lies
   under the bore [m], and ``tip_angle``, its angle from the line of centres [rad];
-- ``links``: mesh connections ``(q_a, q_b, width [m], kind)``, kind 0 throat, 1 interface;
+- ``links``: mesh connections ``(q_a, q_b, width [m], kind, equivalent radius [m])``, kind 0
+  throat (radius of the two flanks at its ends), 1 interface (radius 0);
 - ``jump``: the V_var hand-over, the change of area [m^2] when the set of cutting throats
   changes between frame *i* and *i+1* (zero sum).
 
@@ -59,6 +60,7 @@ class CycleTables:
     link_b: np.ndarray          # (n, M) int
     link_width: np.ndarray      # (n, M)
     link_kind: np.ndarray       # (n, M) int
+    link_radius: np.ndarray     # (n, M) equivalent flank radius of a throat [m] (0: interface)
     jump: np.ndarray            # (n, Z)
     load: np.ndarray            # (n, Z, 2, 5) force, torque and torque-moment influence on each
                                 #   gear (mesh window)
@@ -252,8 +254,8 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
         for key, (ao, ai) in cells.groove_area.items():
             g_out[i, q_of(key)] = ao
             g_in[i, q_of(key)] = ai
-        frame_links = [(q_of(a), q_of(b), w, 0) for a, b, w in cells.throats]
-        frame_links += [(q_of(a), q_of(b), w, 1) for a, b, w in cells.interfaces]
+        frame_links = [(q_of(a), q_of(b), w, 0, r_e) for a, b, w, r_e in cells.throats]
+        frame_links += [(q_of(a), q_of(b), w, 1, 0.0) for a, b, w in cells.interfaces]
         links.append(frame_links)
         min_throat[i] = cells.min_throat
     full = []
@@ -293,9 +295,10 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
     lb = np.full((n, m), -1, dtype=np.int64)
     lw = np.zeros((n, m))
     lk = np.zeros((n, m), dtype=np.int64)
+    lr = np.zeros((n, m))
     for i, fl in enumerate(links):
-        for c, (a, b, w, kind) in enumerate(fl):
-            la[i, c], lb[i, c], lw[i, c], lk[i, c] = a, b, w, kind
+        for c, (a, b, w, kind, r_e) in enumerate(fl):
+            la[i, c], lb[i, c], lw[i, c], lk[i, c], lr[i, c] = a, b, w, kind, r_e
     lands = tuple(2 * pair.tip_radius[g] * float(pair.half_thickness_angle(g, pair.tip_radius[g]))
                   for g in (0, 1))
     mids = []
@@ -307,7 +310,8 @@ def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
                        port_inlet=p_in, groove_outlet=g_out, groove_inlet=g_in,
                        covered_arc=covered, tip_sealed=tip_sealed, tip_angle=tip_angle,
                        space_angle=space_angle,
-                       link_a=la, link_b=lb, link_width=lw, link_kind=lk, jump=jump,
+                       link_a=la, link_b=lb, link_width=lw, link_kind=lk, link_radius=lr,
+                       jump=jump,
                        load=load, in_window=in_window,
                        min_throat=min_throat, full_area=(full[0], full[1]),
                        tip_land=(lands[0], lands[1]), mid_thickness=(mids[0], mids[1]))
