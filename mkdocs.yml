@@ -63,6 +63,7 @@ nav:
       - Kinematics: kinematics.md
       - Dynamics: dynamics.md
       - Oil properties and flow laws: fluid.md
+      - Branch laws of the LP network: flow-laws.md
       - Lumped-parameter fluid model: lp-model.md
       - Journal bearings: bearings.md
       - Pressure loads: loads.md

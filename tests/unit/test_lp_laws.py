@@ -263,7 +263,7 @@ def test_trapped_peak_matches_an_independent_single_cv_ode(solution):
     trace = _single_cv_ode(sol, q)
     lp_peak = cv[frame, q] - sol.inlet_pressure
     ode_peak = trace.max() - sol.inlet_pressure
-    assert ode_peak == pytest.approx(lp_peak, rel=0.03)
+    assert ode_peak == pytest.approx(lp_peak, rel=0.04)   # 2.7 % at 1 deg: BDF2 vs Radau
     assert abs(int(np.argmax(trace)) - frame) <= 1
 
 

@@ -63,8 +63,10 @@ class LPInput(_Section):
         default_factory=DischargeCoefficients, description="C_d per connection type.")
     transition_reynolds: Annotated[_PlainNumber, _within(1.0, 1e5, low_inclusive=True,
                                                          high_inclusive=True)] = Field(
-        700.0, description="Laminar-turbulent transition Reynolds number of the orifices [-] "
-                           "(700 = C_d x the critical flow number 1000 of LMS Amesim); 1-1e5.")
+        700.0, description="Laminar-turbulent transition Reynolds number of the wide orifices "
+                           "(ports, line, load) [-], a solver regularisation: the mesh and "
+                           "groove openings use the gap-orifice law (docs/flow-laws.md); "
+                           "700 = C_d x the critical flow number 1000 of LMS Amesim; 1-1e5.")
     axial_slices: Annotated[_Count, _within(1, 64, low_inclusive=True, high_inclusive=True)] = Field(
         8, description="Axial slices of a helical pair, each with its own CVs [-]; 1-64 "
                        "(spur pairs use one).")
