@@ -11,8 +11,10 @@ from scipy.integrate import solve_ivp
 from gearpump.config import load_pump_file
 from gearpump.fluid.density_kernel import density
 from gearpump.fluid.flow_laws import gap_flows, opening_flows
+from gearpump.kinematics.mesh_frame import build_templates
 from gearpump.lp.integrator import Branches, Fluid, StepControl, integrate_cycle
-from gearpump.lp.network import LINEAR_KINDS, ORIFICE_KINDS
+from gearpump.lp.mesh_cells import throat_radius
+from gearpump.lp.network import LINEAR_KINDS, ORIFICE_KINDS, _mesh_resistance
 from gearpump.lp.postprocess import branch_flows, summarise
 from gearpump.numerics.hydraulic_network import BlockLayout
 from gearpump.studies.geometry import gear_pair_from_input
@@ -115,6 +117,52 @@ def test_mesh_and_groove_resistances_are_the_film_laws(pump, problem):
             s = area[on] / 2 / edge                        # two plates: two slits in parallel
             np.testing.assert_allclose(net.orifice_r[:n, c][on],
                                        32 * mu / (math.pi * s ** 2 * 2 * edge), rtol=1e-10)
+
+
+def test_throat_radius_at_the_pitch_point_is_the_line_of_action_distance(pump):
+    """At the pitch point the flanks' radii of curvature are r_w sin(alpha_wt), the
+    distances from the tangent points of the line of action (Litvin & Fuentes §10.3)."""
+    pair = gear_pair_from_input(pump.gears)
+    rw, alpha = pair.operating_pitch_radius, pair.operating_pressure_angle
+    point = np.array([rw[0], 0.0])
+    rho = [rw[0] * math.sin(alpha), rw[1] * math.sin(alpha)]
+    assert throat_radius(pair, (point, point)) == pytest.approx(rho[0] * rho[1] / sum(rho),
+                                                                rel=1e-9)
+    # below the base circle (the fillet) the involute value is 0 and R_e with it
+    assert throat_radius(pair, (np.array([0.9 * pair.base_radius[0], 0.0]), point)) == 0.0
+
+
+def test_involute_radius_of_curvature_matches_the_generated_flank(pump):
+    """sqrt(r^2 - r_b^2) against the circumradius of three points of the generated flank."""
+    pair = gear_pair_from_input(pump.gears)
+    flank = build_templates(pair).flank_upper[0]
+    r = np.hypot(flank[:, 0], flank[:, 1])
+    rb, ra = pair.base_radius[0], pair.tip_radius[0]
+    checked = 0
+    for i in range(3, len(flank) - 3):
+        if not (rb * 1.02 < r[i] < ra * 0.97):
+            continue
+        a, b, c = flank[i - 3], flank[i], flank[i + 3]
+        area2 = abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
+        if area2 == 0.0:
+            continue
+        circum = (np.linalg.norm(b - a) * np.linalg.norm(c - b) * np.linalg.norm(c - a)
+                  / (2 * area2))
+        assert circum == pytest.approx(math.sqrt(r[i] ** 2 - rb ** 2), rel=0.03)
+        checked += 1
+    assert checked > 10
+
+
+def test_a_sharp_throat_keeps_a_film_of_its_own_size():
+    """R_e is floored at h0: a throat end at a corner (R_e = 0) is not a free orifice."""
+    w = np.array([[20e-6, 20e-6, 0.0]])
+    radius = np.array([[0.0, 5e-3, 0.0]])
+    kind = np.array([[0, 0, 0]])
+    r = _mesh_resistance(w, radius, kind, 7.5e-3, 0.018)
+    film = 12 * 0.018 * (3 * math.pi / 8) / (7.5e-3 * 20e-6 ** 2.5)
+    np.testing.assert_allclose(r[0, :2], film * np.sqrt(2 * np.array([20e-6, 5e-3])),
+                               rtol=1e-12)
+    assert r[0, 2] == 0.0
 
 
 # --- single-node networks ------------------------------------------------------------------------
