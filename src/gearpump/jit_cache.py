@@ -19,7 +19,7 @@ import tempfile
 from pathlib import Path
 
 #: package folders whose modules hold ``@njit(cache=True)`` functions
-JIT_PACKAGES = ("numerics", "bearings", "fluid")
+JIT_PACKAGES = ("numerics", "bearings", "fluid", "lp")
 
 _ALL_LOCATORS = ("UserProvidedCacheLocator", "InTreeCacheLocator", "UserWideCacheLocator")
 
