@@ -68,6 +68,7 @@ nav:
       - Kinematics: kinematics.md
       - Dynamics: dynamics.md
       - Oil properties and flow laws: fluid.md
+      - Branch laws of the LP network: flow-laws.md
       - Lumped-parameter fluid model: lp-model.md
       - Volumetric efficiency and loss budget: efficiency.md
       - Journal bearings: bearings.md

@@ -649,7 +649,7 @@ class PumpInput(_Section):
 
 
 def nominal_root_radii(gears: GearsInput) -> tuple[float, float]:
-    """Nominal root radii [m], :math:`r_f = m_t z/2 + (x - h_f^*)\\,m_n` (ISO 21771)."""
+    r"""Nominal root radii [m], :math:`r_f = m_t z/2 + (x - h_f^*)\\,m_n` (ISO 21771)."""
     m_t = gears.normal_module / math.cos(gears.helix_angle)
     return tuple(0.5 * m_t * z + (x - gears.dedendum_coefficient) * gears.normal_module
                  for z, x in zip(gears.teeth, gears.profile_shift))
