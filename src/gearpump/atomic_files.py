@@ -19,8 +19,18 @@ STALE_PART_AGE = 3600.0
 
 
 def remove_stale_parts(target: Path, age: float = STALE_PART_AGE) -> None:
-    """Remove ``.NAME.*.part`` files beside ``target`` older than ``age`` seconds (left by a
-    run that was killed); younger ones may belong to a run in progress."""
+    """Remove the ``.NAME.*.part`` files a killed run left beside ``target``.
+
+    Younger files than ``age`` may belong to a run in progress and are kept; a file that
+    cannot be listed or removed is left alone.
+
+    Parameters
+    ----------
+    target : Path
+        The file whose leftover temporary files are removed.
+    age : float
+        Age [s] (modification time) beyond which a leftover is removed.
+    """
     now = time.time()
     try:
         leftovers = list(target.parent.glob("." + target.name + ".*.part"))
@@ -41,8 +51,25 @@ def _default_mode() -> int:
 
 
 def replace_file_bytes(target: Path, data: bytes, mode: int | None = None) -> None:
-    """Write ``data`` to a temporary file beside ``target``, flush it to disk and rename it onto
-    ``target``. Raises the ``OSError`` of a failed step; the temporary file never survives."""
+    """Replace ``target`` atomically by ``data``.
+
+    Writes to a temporary file beside ``target``, flushes it to disk and renames it onto
+    ``target``; the temporary file never survives.
+
+    Parameters
+    ----------
+    target : Path
+        The file to write or replace.
+    data : bytes
+        Its new content.
+    mode : int or None
+        Permission bits of the new file; None: ``0o666`` less the process umask.
+
+    Raises
+    ------
+    OSError
+        The error of a failed step (create, write, flush, chmod or rename).
+    """
     fd, tmp = tempfile.mkstemp(prefix="." + target.name + ".", suffix=".part", dir=target.parent)
     try:
         with os.fdopen(fd, "wb") as handle:

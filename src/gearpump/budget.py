@@ -1,5 +1,6 @@
-"""Wall-time budget of a run (the CLI's ``--max-time``), visible to every layer without threading it
-through the call signatures.
+"""Wall-time budget of a run (the CLI's ``--max-time``), visible to every layer.
+
+The budget is not threaded through the call signatures.
 
 The edge opens a budget with :func:`time_budget`; long loops in the core call
 :func:`check_time` once per unit of work (a cycle, a table frame, an operating point) and
@@ -22,7 +23,18 @@ _deadline: contextvars.ContextVar[tuple[float, float] | None] = contextvars.Cont
 
 @contextlib.contextmanager
 def time_budget(seconds: float | None):
-    """Open a wall-time budget of ``seconds`` (None: unlimited) for the enclosed work."""
+    """Open a wall-time budget for the enclosed work (a context manager).
+
+    Parameters
+    ----------
+    seconds : float or None
+        Wall time [s] the enclosed work may take; None: unlimited.
+
+    Yields
+    ------
+    None
+        Control to the enclosed work, inside the budget.
+    """
     if seconds is None:
         yield
         return
@@ -34,7 +46,13 @@ def time_budget(seconds: float | None):
 
 
 def remaining_time() -> float | None:
-    """Seconds left in the open budget, or None when there is none."""
+    """Return the time left in the open budget.
+
+    Returns
+    -------
+    float or None
+        Seconds [s] left (negative once spent), or None when no budget is open.
+    """
     state = _deadline.get()
     if state is None:
         return None
@@ -42,7 +60,18 @@ def remaining_time() -> float | None:
 
 
 def check_time(what: str) -> None:
-    """Raise :class:`BudgetError` if the open budget is spent; ``what`` names the work."""
+    """Raise :class:`~gearpump.errors.BudgetError` if the open budget is spent.
+
+    Parameters
+    ----------
+    what : str
+        The work in progress, named in the refusal.
+
+    Raises
+    ------
+    BudgetError
+        Field ``max_time``, once the open budget is spent.
+    """
     state = _deadline.get()
     if state is not None and time.monotonic() > state[0]:
         raise BudgetError("max_time", f"{state[1]:g} s",

@@ -54,7 +54,11 @@ def _set_cache_dir(folder: str, locators: str) -> None:
 
 
 def ensure_numba_cache() -> None:
-    """Make sure numba finds a folder for its cache (see the module docstring)."""
+    """Make sure numba finds a folder for its cache (see the module docstring).
+
+    Sets ``NUMBA_CACHE_DIR`` to a private temporary folder when no folder numba would try
+    takes a file, and warns in one line on standard error.
+    """
     locators = os.environ.get("NUMBA_CACHE_LOCATOR_CLASSES", "")
     allowed = [c.strip().rsplit(".", 1)[-1] for c in locators.split(",")] if locators \
         else list(_ALL_LOCATORS)

@@ -38,13 +38,26 @@ _PR_SET_PDEATHSIG = 1
 
 
 def all_cores() -> int:
-    """The worker count the CLI gives the analyses: every core. Library functions take
-    ``workers=1`` by default and start no pool unless their caller asks."""
+    """Return the worker count the CLI gives the analyses: every core.
+
+    Library functions take ``workers=1`` by default and start no pool unless their caller asks.
+
+    Returns
+    -------
+    int
+        The number of CPU cores (1 when unknown).
+    """
     return os.cpu_count() or 1
 
 
 def in_worker() -> bool:
-    """True inside a worker process of a pool."""
+    """Tell whether this process is a worker process of a pool.
+
+    Returns
+    -------
+    bool
+        True inside a worker process.
+    """
     return multiprocessing.parent_process() is not None
 
 
@@ -85,8 +98,10 @@ def _start_worker(creator: int, start_method: str) -> None:
 
 
 def _kill_workers(pool: ProcessPoolExecutor) -> None:
-    """Cancel the queued jobs and kill the running workers now (``shutdown`` alone waits for
-    them, and so would the interpreter at exit)."""
+    """Cancel the queued jobs and kill the running workers now.
+
+    ``shutdown`` alone waits for them, and so would the interpreter at exit.
+    """
     kill = getattr(pool, "kill_workers", None)          # Python >= 3.14
     if kill is not None:
         kill()
@@ -103,10 +118,31 @@ def _kill_workers(pool: ProcessPoolExecutor) -> None:
 
 def map_in_processes(func, jobs, workers: int, progress: bool = False, desc: str = "",
                      unit: str = "job") -> list:
-    """``[func(job) for job in jobs]`` on ``workers`` processes, in order, with a progress bar
-    when ``progress``. ``func`` must be a module-level function; an exception in a job is
-    raised here, and stops the other workers; so does a spent ``--max-time`` budget (checked
-    every :data:`BUDGET_POLL` seconds while a job runs)."""
+    """Return ``[func(job) for job in jobs]``, computed on ``workers`` processes, in order.
+
+    An exception in a job is raised here and stops the other workers; so does a spent
+    ``--max-time`` budget (checked every :data:`BUDGET_POLL` seconds while a job runs).
+
+    Parameters
+    ----------
+    func : callable
+        A module-level function of one job (it is pickled to the workers).
+    jobs : iterable
+        The jobs.
+    workers : int
+        Number of worker processes.
+    progress : bool
+        Show a progress bar.
+    desc : str
+        Label of the progress bar, and of the work in a budget refusal.
+    unit : str
+        Unit the progress bar counts.
+
+    Returns
+    -------
+    list
+        The results, in the order of ``jobs``.
+    """
     from tqdm import tqdm
 
     from gearpump.budget import check_time

@@ -1,6 +1,7 @@
-"""The journals of the gear bushings under a load: the static position of a journal, and its
-periodic orbit over the mesh cycle with the squeeze film (the gear micromotion, thesis §3.3
-Eqns 33-34 and the missing §3.6).
+"""The journals of the gear bushings under a load.
+
+The static position of a journal, and its periodic orbit over the mesh cycle with the
+squeeze film (the gear micromotion, thesis §3.3 Eqns 33-34 and the missing §3.6).
 
 Each gear runs in two bushings, each carrying half its load; the film force comes from the
 fast corrected short/long-bearing model (:mod:`gearpump.bearings.analytic`) with its squeeze
@@ -19,8 +20,37 @@ from gearpump.numerics.periodic_orbit import periodic_orbit
 
 
 def bushing_positions(load, speed, sense, diameter, length, clearance, viscosity):
-    """Journal-centre offsets [m] (n, 2) and eccentricity ratios for the load (n, 2) [N] on one
-    bushing; ``sense`` +1 counter-clockwise rotation, -1 clockwise."""
+    r"""Return the static journal-centre offsets of one bushing under its load.
+
+    The eccentricity ratio solves :math:`|F(\varepsilon)| = W c^2/(\mu \omega r^3 L)` by
+    bisection on the corrected short/long-bearing force
+    (:func:`gearpump.bearings.analytic.corrected_force`, thesis §3.3); the offset turns from the
+    load by the attitude angle in the sense of rotation.
+
+    Parameters
+    ----------
+    load : ndarray
+        Loads (n, 2) [N] on the bushing, in the pump frame.
+    speed : float
+        Journal speed [rad/s] (its magnitude is used).
+    sense : float
+        Sense of rotation [-]: +1 counter-clockwise, -1 clockwise.
+    diameter : float
+        Bushing diameter [m].
+    length : float
+        Bushing length [m].
+    clearance : float
+        Radial clearance [m].
+    viscosity : float
+        Dynamic viscosity of the film [Pa s].
+
+    Returns
+    -------
+    offsets : ndarray
+        Journal-centre offsets (n, 2) [m] in the pump frame.
+    eps : ndarray
+        Eccentricity ratios (n,) [-].
+    """
     w = np.hypot(load[:, 0], load[:, 1])
     r = 0.5 * diameter
     target = w / (viscosity * abs(speed) * r ** 3 * length / clearance ** 2)
@@ -43,15 +73,42 @@ def bushing_positions(load, speed, sense, diameter, length, clearance, viscosity
 
 
 def journal_orbits(applied, frame_time, speeds, bearings, viscosity, tol_fraction=1e-4):
-    """Periodic gear-centre offsets [m] (n, 2, 2) over the mesh cycle under the per-bushing
-    loads ``applied`` [N] (n, 2, 2) at the frames, ``frame_time`` [s] apart, gear speeds
-    ``speeds`` [rad/s] (gear 1 counter-clockwise, gear 2 clockwise).
+    """Return the periodic gear-centre offsets over the mesh cycle (thesis Eqns 33-34).
 
     Every journal moves so that its film, squeeze terms included, balances the load at every
     instant (:func:`gearpump.bearings.mobility.journal_velocity`; the gear inertia is
     neglected). The load is linear between frames; the orbit is the periodic solution
     (Newton shooting from the static equilibrium under the mean load), to ``tol_fraction``
-    of the clearance."""
+    of the clearance.
+
+    Parameters
+    ----------
+    applied : ndarray
+        Per-bushing loads (n, 2 gears, 2) [N] at the frames, in the pump frame.
+    frame_time : float
+        Time [s] between frames.
+    speeds : array_like
+        Gear speeds [rad/s] (gear 1 counter-clockwise, gear 2 clockwise).
+    bearings : BearingsInput
+        The bushings: ``diameter``, ``length`` and ``radial_clearance`` [m].
+    viscosity : float
+        Dynamic viscosity of the film [Pa s].
+    tol_fraction : float
+        Tolerance of the periodic orbit [-], a fraction of the radial clearance.
+
+    Returns
+    -------
+    states : ndarray
+        Gear-centre offsets (n, 2, 2) [m] at the frames.
+    ratio : ndarray
+        Eccentricity ratios (n, 2) [-] at the frames.
+
+    Raises
+    ------
+    ModelError
+        Field ``bearing_radial_clearance``: the orbit did not converge, or the journal would
+        touch (eccentricity ratio 0.979 or more).
+    """
     n = applied.shape[0]
     c = bearings.radial_clearance
     sense = np.array([1.0, -1.0])
