@@ -1,12 +1,12 @@
-"""Analytical variable pressure loads of thesis §2.3 (Chapter 2 dynamic model).
+r"""Analytical variable pressure loads of thesis §2.3 (Chapter 2 dynamic model).
 
 Pressure field (gauge, relative to the inlet) on the envelope of each gear:
 
 - inlet zone: 0;
-- pressurizing zone of angle :math:`\\Delta\\vartheta_{seal}` ending at the outlet-port edge:
-  linear rise from 0 to :math:`\\Delta P = P_{out} - P_{in}` (thesis assumption);
+- pressurizing zone of angle :math:`\Delta\vartheta_{seal}` ending at the outlet-port edge:
+  linear rise from 0 to :math:`\Delta P = P_{out} - P_{in}` (thesis assumption);
 - outlet zone from the port edge :math:`E` (on the tip circle, at ``outlet_zone_angle`` from
-  the line of centres) to the sealing contact: :math:`\\Delta P`;
+  the line of centres) to the sealing contact: :math:`\Delta P`;
 - between two contacts (two tooth pairs engaged): the trapped pressure
   :math:`P_{trap} - P_{in}`.
 
@@ -16,8 +16,8 @@ exact resultant on the real tooth profiles; the ramp uses the closed-form arc in
 replaces the garbled Eqn 9. The trapped pressure is none (:math:`P_{trap} = P_{out}`) or the
 quadratic peak of Eqn 25 with the base level restored (SEED-NOTES):
 
-.. math:: P_{trap} = P_{out} + 4(P_{trap,max} - P_{out})\\,(\\tau - \\tau^2), \\quad
-          \\tau = t / t_{tot} \\in [0, 1]
+.. math:: P_{trap} = P_{out} + 4(P_{trap,max} - P_{out})\,(\tau - \tau^2), \quad
+          \tau = t / t_{tot} \in [0, 1]
 
 where :math:`t_{tot}` is the double-contact interval (new contact from A to B).
 
@@ -38,12 +38,23 @@ from gearpump.loads.boundary import linear_arc, uniform_piece
 
 @dataclass(frozen=True)
 class TrappedPressureLaw:
-    """Peak trapped overpressure :math:`P_{trap,max} - P_{out}` [Pa] as a function of the
-    driving-gear speed :math:`\\omega` [rad/s] (thesis Fig. 12: W, M, T).
+    r"""Peak trapped overpressure as a function of the driving-gear speed (thesis Fig. 12).
 
-    ``kind``: ``"none"`` (no overpressure), ``"constant"`` (``overpressure``), ``"linear"``
-    (``slope * omega``), ``"constant_then_linear"`` (``overpressure`` up to ``knee_speed``,
-    then rising with ``slope``).
+    The peak overpressure :math:`P_{trap,max} - P_{out}` [Pa] of the driving-gear speed
+    :math:`\omega` [rad/s] for the laws W, M, T of thesis Fig. 12.
+
+    Attributes
+    ----------
+    kind : str
+        ``"none"`` (no overpressure), ``"constant"`` (``overpressure``), ``"linear"``
+        (``slope * omega``), ``"constant_then_linear"`` (``overpressure`` up to ``knee_speed``,
+        then rising with ``slope``).
+    overpressure : float
+        Constant part of the peak overpressure [Pa].
+    slope : float
+        Rise of the peak overpressure with speed [Pa s/rad].
+    knee_speed : float
+        Speed [rad/s] above which the ``constant_then_linear`` law rises.
     """
 
     kind: str = "none"
@@ -52,6 +63,23 @@ class TrappedPressureLaw:
     knee_speed: float = 0.0     # [rad/s]
 
     def peak_overpressure(self, speed: float) -> float:
+        """Return the peak trapped overpressure :math:`P_{trap,max} - P_{out}` (thesis Fig. 12).
+
+        Parameters
+        ----------
+        speed : float
+            Driving-gear speed [rad/s].
+
+        Returns
+        -------
+        float
+            Peak overpressure [Pa].
+
+        Raises
+        ------
+        ValueError
+            For an unknown ``kind``.
+        """
         if self.kind == "none":
             return 0.0
         if self.kind == "constant":
@@ -65,32 +93,96 @@ class TrappedPressureLaw:
 
 @dataclass(frozen=True)
 class PressureZones:
-    """Angular layout of the pressure field, the same on both gears (mirrored)."""
+    r"""Angular layout of the pressure field of thesis §2.3, the same on both gears (mirrored).
+
+    Attributes
+    ----------
+    delta_pressure : float
+        Pressure rise :math:`\Delta P = P_{out} - P_{in}` [Pa].
+    pressurizing_zone_angle : float or tuple of float
+        Angle :math:`\Delta\vartheta_{seal}` [rad] of the pressurizing zone: one value for both
+        gears, or (gear 1, gear 2).
+    outlet_zone_angle : float
+        Angle [rad] from the line of centres to the outlet-port edge on the tip circle.
+    """
 
     delta_pressure: float            # P_out - P_in [Pa]
     pressurizing_zone_angle: object  # [rad]: one value for both gears, or (gear 1, gear 2)
     outlet_zone_angle: float         # [rad], from the line of centres to the port edge
 
     def zone(self, gear: int) -> float:
+        """Return the pressurizing-zone angle of one gear.
+
+        Parameters
+        ----------
+        gear : int
+            Gear index (0: driving gear, 1: driven gear).
+
+        Returns
+        -------
+        float
+            Pressurizing-zone angle [rad] of that gear.
+        """
         a = self.pressurizing_zone_angle
         return float(a[gear]) if isinstance(a, (tuple, list)) else float(a)
 
 
 def default_pressurizing_zone_angle(pair: GearPair) -> tuple[float, float]:
-    """Thesis §2.4.2: the pressurizing arc is twice the pitch on each gear's tip circle, i.e.
-    the angle 2 * 2 pi / z_i [rad] on gear i."""
+    r"""Return the default pressurizing-zone angles of thesis §2.4.2.
+
+    The pressurizing arc is twice the pitch on each gear's tip circle, i.e. the angle
+    :math:`2 \cdot 2\pi/z_i` on gear :math:`i`.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (its tooth numbers).
+
+    Returns
+    -------
+    tuple of float
+        The angles [rad] on gear 1 and gear 2.
+    """
     return 4.0 * math.pi / pair.teeth[0], 4.0 * math.pi / pair.teeth[1]
 
 
 def trapped_fraction(pair: GearPair, s_new: float) -> float:
-    """:math:`\\tau = t/t_{tot}` [-] of the newest contact at distance ``s_new`` from T1."""
+    r"""Return the fraction :math:`\tau = t/t_{tot}` of the double-contact interval (thesis Eqn 25).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (its path of contact A-B).
+    s_new : float
+        Distance [m] of the newest contact from T1 along the line of action.
+
+    Returns
+    -------
+    float
+        :math:`\tau` [-], clipped to [0, 1].
+    """
     poc = pair.path_of_contact
     return float(np.clip((s_new - poc["s_A"]) / (poc["s_B"] - poc["s_A"]), 0.0, 1.0))
 
 
 def loads_at(pair: GearPair, zones: PressureZones, theta1: float,
              trapped_overpressure: float = 0.0):
-    """Pressure loads on both gears at driving-gear angle ``theta1`` [rad].
+    """Return the pressure loads on both gears at one driving-gear angle (thesis §2.3).
+
+    Uniform pieces are integrated by their end points and the ramp by the closed-form arc
+    integral (:mod:`gearpump.loads.boundary`), replacing thesis Eqns 9-14; between two contacts
+    the trapped pressure of Eqn 25 acts.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+    zones : PressureZones
+        The angular layout of the pressure field.
+    theta1 : float
+        Driving-gear angle [rad].
+    trapped_overpressure : float
+        Peak trapped overpressure :math:`P_{trap,max} - P_{out}` [Pa].
 
     Returns
     -------
@@ -128,6 +220,23 @@ def loads_at(pair: GearPair, zones: PressureZones, theta1: float,
 
 
 def pressure_loads(pair: GearPair, zones: PressureZones, theta1, trapped_overpressure=0.0):
-    """:func:`loads_at` over an array of angles; returns shape (n, 6)."""
+    """Return :func:`loads_at` over an array of angles (thesis §2.3).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+    zones : PressureZones
+        The angular layout of the pressure field.
+    theta1 : float or array_like
+        Driving-gear angles [rad].
+    trapped_overpressure : float
+        Peak trapped overpressure :math:`P_{trap,max} - P_{out}` [Pa].
+
+    Returns
+    -------
+    ndarray, shape (n, 6)
+        ``[Fx1, Fy1, Tz1, Fx2, Fy2, Tz2]`` per angle [N, N, N m].
+    """
     theta = np.atleast_1d(np.asarray(theta1, dtype=float))
     return np.array([loads_at(pair, zones, t, trapped_overpressure) for t in theta])

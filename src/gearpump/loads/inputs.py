@@ -1,5 +1,6 @@
-"""Typed inputs of the pressure-load methods (CM, PM1, PM2) and their one adapter from an LP
-solution.
+"""Typed inputs of the pressure-load methods (CM, PM1, PM2) and their one adapter.
+
+The adapter reads an LP solution.
 
 The methods of :mod:`gearpump.loads.pressure_methods` read a frozen :class:`LoadInputs`: the
 control-volume (CV) pressures over the mesh cycle, the influence tables of the LP CV division,
@@ -26,16 +27,40 @@ from gearpump.geometry.gear_pair import GearPair
 class LoadInputs:
     """What a pressure-load method needs, in SI units.
 
-    ``pressures`` (n, N) [Pa]: the CV pressures at the n frames of one mesh cycle, ordered by
-    state label, ``cvs_per_slice`` per axial slice; ``slice_width`` (ns,) [m] and
-    ``slice_shifts`` (ns,) [frames] of the axial slices; ``rotation`` (n, 2) [rad]: the gear
-    rotations at each frame (gear 1 counter-clockwise, gear 2 about its own centre);
-    ``influence`` (n, Zc, 2, 5) (force per p b [m], torque per p b [m^2], torque moment
-    [m^3]) and ``in_window`` (n, Zc) of the LP CV division in the mesh (``None`` without
-    one); ``lens_half_angle`` (2,) [rad] of the tip-circle overlap; ``space_moment`` (2, 2)
-    [m^4] of tooth space 0 per gear (:func:`_space_moment`); ``double_contact`` (n,) True
-    where two tooth pairs touch; ``inlet_pressure``, ``outlet_pressure`` [Pa];
-    ``hydromechanical_efficiency`` [-] of the mesh-force balance.
+    Attributes
+    ----------
+    pair : GearPair
+        The gear pair.
+    pressures : ndarray
+        CV pressures (n, N) [Pa] at the n frames of one mesh cycle, ordered by state label,
+        ``cvs_per_slice`` per axial slice.
+    cvs_per_slice : int
+        Control volumes per axial slice.
+    slice_width : ndarray
+        Widths (ns,) [m] of the axial slices.
+    slice_shifts : tuple of int
+        Frame shifts (ns,) [frames] of the axial slices.
+    rotation : ndarray
+        Gear rotations (n, 2) [rad] at each frame (gear 1 counter-clockwise, gear 2 about its
+        own centre).
+    influence : ndarray or None
+        Influence tables (n, Zc, 2, 5) of the LP CV division in the mesh: force per p b [m],
+        torque per p b [m^2], torque moment [m^3]; None without one.
+    in_window : ndarray or None
+        Flags (n, Zc) [-]: True where a CV of the division is in the mesh window; None
+    without one.
+    lens_half_angle : tuple of float
+        Half angles [rad] of the tip-circle overlap on each gear.
+    space_moment : ndarray
+        Moments (2, 2) [m^4] of tooth space 0 per gear (:func:`_space_moment`).
+    double_contact : ndarray
+        Flags (n,) [-]: True where two tooth pairs touch.
+    inlet_pressure : float
+        Inlet pressure [Pa].
+    outlet_pressure : float
+        Outlet pressure [Pa].
+    hydromechanical_efficiency : float
+        Hydromechanical efficiency [-] of the mesh-force balance.
     """
 
     pair: GearPair
@@ -55,12 +80,12 @@ class LoadInputs:
 
     @property
     def n_steps(self) -> int:
-        """Frames per mesh cycle."""
+        """Frames per mesh cycle [-]."""
         return self.pressures.shape[0]
 
     @property
     def n_slices(self) -> int:
-        """Axial slices."""
+        """Axial slices [-]."""
         return len(self.slice_width)
 
 
@@ -72,9 +97,11 @@ def _rotate(vectors, angle):
 
 
 def _space_moment(tpl, gear):
-    """:math:`\\int \\mathbf r\\,d(r^2/2)` [m^4] over the outline of space 0 (from the tip of
-    tooth 0 to the tip of tooth 1, counter-clockwise) at rotation 0, about the gear centre;
-    the tip lands, at constant radius, add nothing."""
+    r"""Return :math:`\int \mathbf r\,d(r^2/2)` [m^4] over the outline of tooth space 0.
+
+    From the tip of tooth 0 to the tip of tooth 1, counter-clockwise, at rotation 0, about the
+    gear centre; the tip lands, at constant radius, add nothing.
+    """
     from gearpump.lp.mesh_cells import torque_moments
 
     tooth = tpl.tooth[gear]
@@ -85,9 +112,29 @@ def _space_moment(tpl, gear):
 
 
 def load_inputs(sol, pair: GearPair, hydromechanical_efficiency: float = 1.0) -> LoadInputs:
-    """The :class:`LoadInputs` of an LP solution (:class:`gearpump.lp.solver.LPSolution`, or
-    any object with its ``network``, ``tables``, ``pressures``, ``inlet_pressure``,
-    ``outlet_pressure`` and optional ``slice_shifts``) on the gear pair ``pair``."""
+    """Return the :class:`LoadInputs` of an LP solution on a gear pair.
+
+    Parameters
+    ----------
+    sol : LPSolution
+        A :class:`gearpump.lp.solver.LPSolution`, or any object with its ``network``,
+        ``tables``, ``pressures``, ``inlet_pressure``, ``outlet_pressure`` and optional
+        ``slice_shifts``.
+    pair : GearPair
+        The gear pair.
+    hydromechanical_efficiency : float
+        Hydromechanical efficiency [-] of the mesh-force balance.
+
+    Returns
+    -------
+    LoadInputs
+        The frozen inputs of the pressure-load methods.
+
+    Raises
+    ------
+    ValueError
+        When the solution's slice shifts do not match its axial slices.
+    """
     from gearpump.kinematics.analysis import with_minimum_backlash
     from gearpump.kinematics.mesh_frame import build_templates, contact_points
 

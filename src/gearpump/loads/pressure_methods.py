@@ -1,13 +1,14 @@
-"""Pressure force and torque on both gears from the LP pressures (thesis §3.4): the methods
-CM, PM1 and PM2, registered in :data:`LOAD_METHODS` with their validity ranges.
+r"""Pressure force and torque on both gears from the LP pressures (thesis §3.4).
+
+The methods CM, PM1 and PM2, registered in :data:`LOAD_METHODS` with their validity ranges.
 
 **CM (current method).** The pressure of every control volume acts on the part of the gear
 outline that bounds it. In the mesh those parts run between the points the thesis names
 (tip edge L, contact K, chord M, minimum distance H, root R, Eqns 41-67): the CV division of
 :mod:`gearpump.lp.mesh_cells` is bounded by exactly these points. A uniform pressure on an
-open piece of outline from :math:`\\mathbf s` to :math:`\\mathbf e` (counter-clockwise round the
-gear) gives :math:`\\mathbf F = p\\,b\\,(-(e_y - s_y), e_x - s_x)` and
-:math:`T = p\\,b\\,(|\\mathbf e - \\mathbf O|^2 - |\\mathbf s - \\mathbf O|^2)/2`, so the load is
+open piece of outline from :math:`\mathbf s` to :math:`\mathbf e` (counter-clockwise round the
+gear) gives :math:`\mathbf F = p\,b\,(-(e_y - s_y), e_x - s_x)` and
+:math:`T = p\,b\,(|\mathbf e - \mathbf O|^2 - |\mathbf s - \mathbf O|^2)/2`, so the load is
 linear in the CV pressures with influence coefficients tabulated per frame
 (:class:`~gearpump.lp.tables.CycleTables` ``load``). Away from the mesh a space acts on its
 tip-to-tip chord; each tip land outside the other gear's tip circle carries the mean of the
@@ -18,7 +19,7 @@ while a single contact exists.
 
 **PM1** (thesis §3.4.4, after its ref. [17]): the mesh is ignored. Every space acts on its
 tip-to-tip chord over the whole revolution (Eqn 41), and the torque is that of the
-inlet-outlet pressure difference alone, :math:`T = \\Delta P\\,b\\,(r_a^2 - r_w^2)/2`.
+inlet-outlet pressure difference alone, :math:`T = \Delta P\,b\,(r_a^2 - r_w^2)/2`.
 
 The methods read a :class:`~gearpump.loads.inputs.LoadInputs`; :func:`gear_loads` is the
 convenience entry from an LP solution (one adapter, :func:`~gearpump.loads.inputs.load_inputs`).
@@ -47,13 +48,23 @@ LOAD_ARRAYS = ("force", "torque", "axial_force", "tilting_torque", "force_slices
 
 
 class LoadMethodError(InputError):
-    """A load method asked for outside its validity range, or one that does not exist: the
-    key is ``method``, the value the method's name, the rule its range."""
+    """A load method asked for outside its validity range, or one that does not exist.
+
+    The key is ``method``, the value the method's name, the rule its range.
+
+    Parameters
+    ----------
+    method : str
+        The method's name.
+    rule : str
+        Why it is refused.
+    """
 
     def __init__(self, method: str, rule: str):
         super().__init__("method", method, rule)
 
     def __reduce__(self):
+        """Pickle by the method's name and the rule."""
         return (type(self), (self.value, self.rule))
 
 
@@ -147,26 +158,74 @@ def _pressure_loads(inp: LoadInputs, method: str) -> dict:
 
 
 def current_method(inp: LoadInputs) -> dict:
-    """CM: every CV's pressure on its own stretch of outline (thesis §3.4, Eqns 41-67).
+    """Return the CM loads: every CV's pressure on its own stretch of outline (thesis §3.4).
 
-    Returns arrays ``force`` (n, 2 gears, 2) [N] and ``torque`` (n, 2) [N m] of the
-    pressure, per slice ``force_slices`` and ``torque_slices``, ``axial_force`` (n, 2) [N]
-    and ``tilting_torque`` (n, 2, 2) [N m] (helical), the mesh force ``mesh_force``
-    (n, 2, 2) [N] (:func:`~gearpump.loads.mesh_force.mesh_forces`), its axial part
-    ``mesh_axial_force`` and tilting ``mesh_tilting_torque``, and the totals
-    ``net_axial_force`` and ``net_tilting_torque`` (pressure + mesh)."""
+    Thesis Eqns 41-67: the outline pieces between the points L, K, M, H, R of the mesh (module
+    docstring).
+
+    Parameters
+    ----------
+    inp : LoadInputs
+        The CV pressures, influence tables and rotations over the mesh cycle.
+
+    Returns
+    -------
+    dict
+        Arrays over the n frames: ``force`` (n, 2 gears, 2) [N] and ``torque`` (n, 2) [N m] of
+        the pressure, per slice ``force_slices`` and ``torque_slices``, ``axial_force`` (n, 2)
+        [N] and ``tilting_torque`` (n, 2, 2) [N m] (helical), the mesh force ``mesh_force``
+        (n, 2, 2) [N] (:func:`~gearpump.loads.mesh_force.mesh_forces`), its axial part
+        ``mesh_axial_force`` and tilting ``mesh_tilting_torque``, the totals
+        ``net_axial_force`` and ``net_tilting_torque`` (pressure + mesh), and ``method``.
+    """
     return _pressure_loads(inp, "CM")
 
 
 def pm1(inp: LoadInputs) -> dict:
-    """PM1 (thesis §3.4.4, after its ref. [17]): the mesh ignored; keys as :func:`current_method`."""
+    r"""Return the PM1 loads (thesis §3.4.4, after its ref. [17]): the mesh is ignored.
+
+    Every space acts on its tip-to-tip chord (Eqn 41); the torque is
+    :math:`T = \Delta P\,b\,(r_a^2 - r_w^2)/2`.
+
+    Parameters
+    ----------
+    inp : LoadInputs
+        The CV pressures, influence tables and rotations over the mesh cycle.
+
+    Returns
+    -------
+    dict
+        Arrays over the n frames: ``force`` (n, 2 gears, 2) [N] and ``torque`` (n, 2) [N m] of
+        the pressure, per slice ``force_slices`` and ``torque_slices``, ``axial_force`` (n, 2)
+        [N] and ``tilting_torque`` (n, 2, 2) [N m] (helical), the mesh force ``mesh_force``
+        (n, 2, 2) [N] (:func:`~gearpump.loads.mesh_force.mesh_forces`), its axial part
+        ``mesh_axial_force`` and tilting ``mesh_tilting_torque``, the totals
+        ``net_axial_force`` and ``net_tilting_torque`` (pressure + mesh), and ``method``.
+    """
     return _pressure_loads(inp, "PM1")
 
 
 def pm2(inp: LoadInputs) -> dict:
-    """PM2 (thesis §3.4.4, its ref. [16]): the mesh is accounted for only while two contacts
-    define a trapped volume (CM there); with a single contact, PM1. Keys as
-    :func:`current_method`."""
+    """Return the PM2 loads (thesis §3.4.4, its ref. [16]).
+
+    The mesh is accounted for only while two contacts define a trapped volume (CM there);
+    with a single contact, PM1.
+
+    Parameters
+    ----------
+    inp : LoadInputs
+        The CV pressures, influence tables and rotations over the mesh cycle.
+
+    Returns
+    -------
+    dict
+        Arrays over the n frames: ``force`` (n, 2 gears, 2) [N] and ``torque`` (n, 2) [N m] of
+        the pressure, per slice ``force_slices`` and ``torque_slices``, ``axial_force`` (n, 2)
+        [N] and ``tilting_torque`` (n, 2, 2) [N m] (helical), the mesh force ``mesh_force``
+        (n, 2, 2) [N] (:func:`~gearpump.loads.mesh_force.mesh_forces`), its axial part
+        ``mesh_axial_force`` and tilting ``mesh_tilting_torque``, the totals
+        ``net_axial_force`` and ``net_tilting_torque`` (pressure + mesh), and ``method``.
+    """
     cm, single = _pressure_loads(inp, "CM"), _pressure_loads(inp, "PM1")
     two = inp.double_contact
     out = {}
@@ -200,10 +259,24 @@ def _one_or_two_pairs(inp: LoadInputs) -> str | None:
 
 @dataclass(frozen=True)
 class LoadMethod:
-    """A registered pressure-load method: ``name``, a one-line ``description``, the thesis
-    ``section``, its validity range in words (``validity``), the function that computes it
-    from a :class:`LoadInputs` and the check that returns why an input is out of its range
-    (``None`` when in range)."""
+    """A registered pressure-load method.
+
+    Attributes
+    ----------
+    name : str
+        The method's name (``CM``, ``PM1``, ``PM2``).
+    description : str
+        One line on what it does.
+    section : str
+        The thesis section (and equations) it implements.
+    validity : str
+        Its validity range in words.
+    compute : callable
+        The function of a :class:`LoadInputs` that computes it.
+    out_of_range : callable
+        The check of a :class:`LoadInputs` that returns why it is out of range (None when in
+        range).
+    """
 
     name: str
     description: str
@@ -213,7 +286,23 @@ class LoadMethod:
     out_of_range: Callable[[LoadInputs], str | None]
 
     def __call__(self, inp: LoadInputs) -> dict:
-        """The loads of ``inp``; :class:`LoadMethodError` outside the validity range."""
+        """Return the loads of ``inp``, refusing it outside the validity range.
+
+        Parameters
+        ----------
+        inp : LoadInputs
+            The inputs of the method.
+
+        Returns
+        -------
+        dict
+            The loads (keys as :func:`current_method`).
+
+        Raises
+        ------
+        LoadMethodError
+            When ``inp`` is out of the method's validity range.
+        """
         reason = self.out_of_range(inp)
         if reason is not None:
             raise LoadMethodError(self.name, f"the {self.name} load method {reason}")
@@ -235,7 +324,23 @@ LOAD_METHODS: dict[str, LoadMethod] = {m.name: m for m in (
 
 
 def load_method(name: str) -> LoadMethod:
-    """The registered method ``name``; :class:`LoadMethodError` naming the known ones."""
+    """Return the registered load method ``name``.
+
+    Parameters
+    ----------
+    name : str
+        ``CM``, ``PM1`` or ``PM2`` (the keys of :data:`LOAD_METHODS`).
+
+    Returns
+    -------
+    LoadMethod
+        The registered method.
+
+    Raises
+    ------
+    LoadMethodError
+        For an unknown name, naming the known ones.
+    """
     if name not in LOAD_METHODS:
         raise LoadMethodError(name, "unknown load method: must be one of "
                               + ", ".join(LOAD_METHODS))
@@ -243,12 +348,46 @@ def load_method(name: str) -> LoadMethod:
 
 
 def gear_loads(sol, pair, method: str = "CM", hydromechanical_efficiency: float = 1.0) -> dict:
-    """Forces and torques on both gears over the mesh cycle of an LP solution ``sol`` with
-    the registered ``method`` (keys as :func:`current_method`, plus ``method``)."""
+    """Return the forces and torques on both gears over the mesh cycle of an LP solution (§3.4).
+
+    Parameters
+    ----------
+    sol : LPSolution
+        The LP solution (:func:`~gearpump.loads.inputs.load_inputs` reads it).
+    pair : GearPair
+        The gear pair.
+    method : str
+        The registered load method (``CM``, ``PM1``, ``PM2``).
+    hydromechanical_efficiency : float
+        Hydromechanical efficiency [-] of the mesh-force balance.
+
+    Returns
+    -------
+    dict
+        Arrays over the n frames: ``force`` (n, 2 gears, 2) [N] and ``torque`` (n, 2) [N m] of
+        the pressure, per slice ``force_slices`` and ``torque_slices``, ``axial_force`` (n, 2)
+        [N] and ``tilting_torque`` (n, 2, 2) [N m] (helical), the mesh force ``mesh_force``
+        (n, 2, 2) [N] (:func:`~gearpump.loads.mesh_force.mesh_forces`), its axial part
+        ``mesh_axial_force`` and tilting ``mesh_tilting_torque``, the totals
+        ``net_axial_force`` and ``net_tilting_torque`` (pressure + mesh), and ``method``.
+    """
     chosen = load_method(method)
     return chosen(load_inputs(sol, pair, hydromechanical_efficiency))
 
 
 def double_contact(sol, pair) -> np.ndarray:
-    """(n,) True where two tooth pairs are in contact (a trapped volume exists), spur frames."""
+    """Tell at which frames two tooth pairs are in contact (a trapped volume exists).
+
+    Parameters
+    ----------
+    sol : LPSolution
+        The LP solution (its frames).
+    pair : GearPair
+        The gear pair.
+
+    Returns
+    -------
+    ndarray
+        Flags (n,) [-]: True where two tooth pairs touch (spur frames).
+    """
     return load_inputs(sol, pair).double_contact

@@ -29,9 +29,9 @@ def accelerate(x, gx, history: list, depth: int = 8, mixing: float = 0.3) -> np.
     Parameters
     ----------
     x : ndarray
-        The current iterate (any shape).
+        The current iterate [caller's units], of any shape.
     gx : ndarray
-        :math:`G(x)`, of the shape of ``x``.
+        :math:`G(x)` [units of x], of the shape of ``x``.
     history : list
         Kept by the caller between steps (start with ``[]``); the last ``depth + 1`` iterates
         and residuals are kept in it.
@@ -43,7 +43,7 @@ def accelerate(x, gx, history: list, depth: int = 8, mixing: float = 0.3) -> np.
     Returns
     -------
     ndarray
-        The next iterate, of the shape of ``x``.
+        The next iterate [units of x], of the shape of ``x``.
     """
     f = (gx - x).ravel()
     history.append((x.ravel().copy(), f.copy()))
