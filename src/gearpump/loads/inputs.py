@@ -48,7 +48,7 @@ class LoadInputs:
         torque per p b [m^2], torque moment [m^3]; None without one.
     in_window : ndarray or None
         Flags (n, Zc) [-]: True where a CV of the division is in the mesh window; None
-    without one.
+        without one.
     lens_half_angle : tuple of float
         Half angles [rad] of the tip-circle overlap on each gear.
     space_moment : ndarray
