@@ -1,4 +1,4 @@
-"""The gear pair: radii, operating pressure angle, backlash, contact ratios, path of contact.
+r"""The gear pair: radii, operating pressure angle, backlash, contact ratios, path of contact.
 
 Pure functions of SI values build a frozen :class:`GearPair`. Gear 1 drives, gear 2 is
 driven. Helical gears get their transverse quantities from the normal ones (ISO 21771 §4).
@@ -6,8 +6,8 @@ driven. Helical gears get their transverse quantities from the normal ones (ISO 
 Pump frame (used everywhere in gearpump): driving-gear centre :math:`O_1` at the origin,
 driven-gear centre :math:`O_2 = (a, 0)`; gear 1 turns counter-clockwise. The loaded flank of
 gear 1 is its leading flank, the line of action runs from the tangency point
-:math:`T_1 = r_{b1}(\\cos\\alpha_{wt}, -\\sin\\alpha_{wt})` towards
-:math:`T_2 = O_2 - r_{b2}(\\cos\\alpha_{wt}, -\\sin\\alpha_{wt})`, and the contact point moves
+:math:`T_1 = r_{b1}(\cos\alpha_{wt}, -\sin\alpha_{wt})` towards
+:math:`T_2 = O_2 - r_{b2}(\cos\alpha_{wt}, -\sin\alpha_{wt})`, and the contact point moves
 from A (start of contact, outlet side, y < 0) to D (end of contact, inlet side, y > 0).
 """
 
@@ -31,9 +31,94 @@ _OVERLAP_TOL = 1e-6
 
 @dataclass(frozen=True)
 class GearPair:
-    """Derived geometry of an external gear pair (transverse section unless stated).
+    r"""Derived geometry of an external gear pair (transverse section unless stated).
 
-    All lengths [m], angles [rad]. Tuples hold (driving, driven) values.
+    All lengths [m], angles [rad]. Tuples hold (driving, driven) values; ISO 21771 §4-5.
+
+    Attributes
+    ----------
+    teeth : tuple of int
+        Tooth numbers :math:`z_1, z_2` [-].
+    normal_module : float
+        Normal module :math:`m_n` [m].
+    normal_pressure_angle : float
+        Normal pressure angle :math:`\alpha_n` [rad].
+    helix_angle : float
+        Helix angle :math:`\beta` at the reference circle [rad] (0: spur).
+    facewidth : float
+        Facewidth :math:`b` [m].
+    profile_shift : tuple of float
+        Nominal profile shift coefficients :math:`x_1, x_2` [-] (they fix the tip circles).
+    generating_profile_shift : tuple of float
+        Generating profile shift coefficients :math:`x_E = x - \delta` [-] (thinned for
+        backlash).
+    addendum_coefficient : float
+        Basic-rack addendum :math:`h_{aP}^*` [-] (of :math:`m_n`).
+    dedendum_coefficient : float
+        Basic-rack dedendum :math:`h_{fP}^*` [-] (of :math:`m_n`).
+    root_fillet_coefficient : float
+        Basic-rack root fillet radius :math:`\rho_{fP}^*` [-] (of :math:`m_n`).
+    transverse_module : float
+        Transverse module :math:`m_t = m_n/\cos\beta` [m].
+    transverse_pressure_angle : float
+        Transverse pressure angle :math:`\alpha_t` [rad].
+    base_helix_angle : float
+        Base helix angle :math:`\beta_b` [rad].
+    pitch_radius : tuple of float
+        Reference pitch radii :math:`r_1, r_2` [m].
+    base_radius : tuple of float
+        Base radii :math:`r_{b1}, r_{b2}` [m].
+    tip_radius : tuple of float
+        Tip radii :math:`r_{a1}, r_{a2}` [m].
+    root_radius : tuple of float
+        Root radii :math:`r_{f1}, r_{f2}` [m].
+    form_radius : tuple of float
+        Radii [m] where the involutes start (the base radius, or above it when undercut).
+    operating_pitch_radius : tuple of float
+        Operating pitch radii :math:`r_{w1}, r_{w2}` [m].
+    center_distance : float
+        Operating centre distance :math:`a` [m].
+    tight_mesh_center_distance : float
+        Centre distance [m] of the tight (zero-backlash) mesh with the nominal shifts.
+    operating_pressure_angle : float
+        Operating transverse pressure angle :math:`\alpha_{wt}` [rad].
+    transverse_pitch : float
+        Transverse pitch :math:`p_t = \pi m_t` [m].
+    base_pitch : float
+        Transverse base pitch :math:`p_{bt} = p_t\cos\alpha_t` [m].
+    reference_thickness : tuple of float
+        Transverse arc tooth thickness [m] at the reference circle.
+    tip_thickness : tuple of float
+        Transverse arc tooth thickness [m] at the tip circle.
+    operating_pitch_thickness : tuple of float
+        Transverse arc tooth thickness [m] at the operating pitch circle.
+    normal_backlash : float
+        Normal backlash :math:`j_{bn}` [m].
+    transverse_backlash_along_loa : float
+        Transverse backlash along the line of action :math:`j_{bt}` [m].
+    circumferential_backlash : float
+        Circumferential backlash :math:`j_{wt}` [m] at the operating pitch circle.
+    tip_to_root_clearance : tuple of float
+        Radial clearance [m] from the tip of each gear to the root of the other.
+    transverse_contact_ratio : float
+        Transverse contact ratio :math:`\varepsilon_\alpha` [-] (involute flanks only).
+    overlap_ratio : float
+        Overlap ratio :math:`\varepsilon_\beta = b\sin\beta/(\pi m_n)` [-].
+    path_of_contact : dict
+        Points ``T1``, ``A``, ``B``, ``P``, ``C``, ``D``, ``T2`` [m] in the pump frame, their
+        distances ``s_X`` [m] from T1 along the line of action, and ``length`` [m] (A to D).
+    start_of_active_profile_radius : tuple of float
+        Radii [m] where contact starts on each gear's flank.
+    undercut : tuple of bool
+        Whether each gear is undercut.
+    fillet_end_angle : tuple of float
+        Polar angles [rad] where the generated root fillets end.
+    involute_start_roll_angle : tuple of float
+        Roll angles [rad] where the involutes start.
+    nominal_transverse_contact_ratio : float
+        Transverse contact ratio [-] from the tip circles alone (undercut ignored).
+    undercut_free_profile_shift : tuple of float
+        Smallest profile shift coefficients [-] without undercut.
     """
 
     teeth: tuple[int, int]
@@ -80,22 +165,30 @@ class GearPair:
     # --- convenience -------------------------------------------------------------------
     @property
     def gear_ratio(self) -> float:
-        """:math:`u = z_2 / z_1` [-]; the driven gear turns at :math:`\\omega_1 / u`."""
+        r""":math:`u = z_2 / z_1` [-]; the driven gear turns at :math:`\omega_1 / u`."""
         return self.teeth[1] / self.teeth[0]
 
     @property
     def total_contact_ratio(self) -> float:
-        """:math:`\\varepsilon_\\gamma = \\varepsilon_\\alpha + \\varepsilon_\\beta` [-]."""
+        r""":math:`\varepsilon_\gamma = \varepsilon_\alpha + \varepsilon_\beta` [-]."""
         return self.transverse_contact_ratio + self.overlap_ratio
 
     @property
     def contact_ratio_undercut_loss(self) -> float:
-        """:math:`\varepsilon_{\alpha,nom} - \varepsilon_\alpha` [-]: the contact ratio lost
-        because undercut flanks carry no contact below their form radius (0 without)."""
+        r""":math:`\varepsilon_{\alpha,nom} - \varepsilon_\alpha` [-]: the contact ratio lost to undercut.
+
+        Undercut flanks carry no contact below their form radius (0 without undercut).
+        """
         return self.nominal_transverse_contact_ratio - self.transverse_contact_ratio
 
     def undercut_warnings(self) -> list[str]:
-        """One sentence per undercut gear: where its involute starts and what the pair loses."""
+        """Return one sentence per undercut gear: where its involute starts and what the pair loses.
+
+        Returns
+        -------
+        list of str
+            The warnings (empty without undercut).
+        """
         out = []
         for i in range(2):
             if not self.undercut[i]:
@@ -112,31 +205,73 @@ class GearPair:
 
     @property
     def mesh_angular_pitch(self) -> float:
-        """Driving-gear rotation per mesh cycle :math:`2\\pi/z_1` [rad]."""
+        r"""Driving-gear rotation per mesh cycle :math:`2\pi/z_1` [rad]."""
         return 2.0 * math.pi / self.teeth[0]
 
     def half_thickness_angle(self, gear: int, radius):
-        """Polar half-angle of the tooth of gear ``gear`` (0 or 1) at ``radius`` [m] -> [rad]."""
+        """Return the polar half-angle of a tooth at a radius (ISO 21771, transverse thickness).
+
+        Parameters
+        ----------
+        gear : int
+            Gear index: 0 (driving) or 1 (driven).
+        radius : float or ndarray
+            Radius [m] on the involute.
+
+        Returns
+        -------
+        float or ndarray
+            Half-angle [rad] of the tooth at ``radius``.
+        """
         return half_thickness_angle(radius, self.base_radius[gear], self.pitch_radius[gear],
                                     self.reference_thickness[gear],
                                     self.transverse_pressure_angle)
 
     def line_of_action_direction(self) -> np.ndarray:
-        """Unit vector along the line of action, from T1 towards T2."""
+        r"""Return the unit vector along the line of action, from T1 towards T2.
+
+        Returns
+        -------
+        ndarray
+            :math:`(\sin\alpha_{wt}, \cos\alpha_{wt})` [-] in the pump frame.
+        """
         a = self.operating_pressure_angle
         return np.array([math.sin(a), math.cos(a)])
 
     def point_on_line_of_action(self, distance_from_t1):
-        """Pump-frame point(s) at ``distance_from_t1`` [m] along the line of action."""
+        """Return the pump-frame point(s) at a distance from T1 along the line of action.
+
+        Parameters
+        ----------
+        distance_from_t1 : float or array_like
+            Distance(s) [m] from T1.
+
+        Returns
+        -------
+        ndarray
+            Points (..., 2) [m] in the pump frame.
+        """
         t1 = self.path_of_contact["T1"]
         d = self.line_of_action_direction()
         s = np.asarray(distance_from_t1, dtype=float)
         return t1 + s[..., None] * d
 
     def contact_distances(self, theta1: float) -> np.ndarray:
-        """Distances [m] from T1 along the line of action of the loaded-flank contacts at
-        driving-gear angle ``theta1`` [rad] (tooth 0 centred at ``theta1``), ascending: the
-        first is the newest contact (nearest A)."""
+        """Return the loaded-flank contacts at a driving-gear angle, as distances from T1.
+
+        Tooth 0 is centred at ``theta1``; the contacts are one base pitch apart between A and D.
+
+        Parameters
+        ----------
+        theta1 : float
+            Driving-gear angle [rad].
+
+        Returns
+        -------
+        ndarray
+            Distances [m] from T1 along the line of action, ascending: the first is the newest
+            contact (nearest A).
+        """
         poc = self.path_of_contact
         p = self.base_pitch
         psi_w = float(self.half_thickness_angle(0, self.operating_pitch_radius[0]))
@@ -146,7 +281,14 @@ class GearPair:
         return s0 + p * np.arange(n_lo, n_hi + 1)
 
     def to_dict(self) -> dict:
-        """Plain-SI summary (used by the CLI JSON output)."""
+        """Return a plain-SI summary (the CLI JSON output).
+
+        Returns
+        -------
+        dict
+            Radii, distances and thicknesses [m] (keys ending ``_m``), angles [deg] (``_deg``),
+            ratios [-] and the path of contact.
+        """
         poc = self.path_of_contact
         return {
             "teeth": list(self.teeth),
@@ -193,8 +335,23 @@ class GearPair:
 
 def default_root_fillet_coefficient(normal_pressure_angle: float,
                                     dedendum_coefficient: float) -> float:
-    """ISO 53 profile A tip radius 0.38, limited to 95 % of the largest rounding that the rack
-    tip can hold at this pressure angle and dedendum [-]."""
+    r"""Return the default basic-rack root fillet coefficient :math:`\rho_{fP}^*`.
+
+    ISO 53 profile A's 0.38, limited to 95 % of the largest rounding the rack tip can hold at
+    this pressure angle and dedendum.
+
+    Parameters
+    ----------
+    normal_pressure_angle : float
+        Normal pressure angle :math:`\alpha_n` [rad].
+    dedendum_coefficient : float
+        Basic-rack dedendum :math:`h_{fP}^*` [-].
+
+    Returns
+    -------
+    float
+        :math:`\rho_{fP}^*` [-] (of :math:`m_n`).
+    """
     from gearpump.geometry.generation import max_root_fillet_coefficient
 
     return min(0.38, 0.95 * max_root_fillet_coefficient(normal_pressure_angle,
@@ -245,6 +402,11 @@ def build_gear_pair(*, teeth, normal_module, normal_pressure_angle, facewidth,
         undercut, interference, pointed teeth, tip circle cutting the other root. Its field
         is the argument at fault (``backlash``, ``profile_shift[0]``; ``pair``: the pair as
         a whole); :func:`gearpump.studies.inputs.edge_keys` shows it as a pump-file key.
+
+    Returns
+    -------
+    GearPair
+        The derived, checked geometry.
     """
     z1, z2 = int(teeth[0]), int(teeth[1])
     mn, an, beta = float(normal_module), float(normal_pressure_angle), float(helix_angle)

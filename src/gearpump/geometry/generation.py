@@ -1,24 +1,24 @@
-"""Generation of the tooth root by a rack cutter: the root land and the trochoidal fillet.
+r"""Generation of the tooth root by a rack cutter: the root land and the trochoidal fillet.
 
 The basic rack (ISO 53 style) is described in its normal section: datum-line tooth thickness
-:math:`\\pi m_n/2`, flank angle :math:`\\alpha_n`, addendum (cutter) :math:`h_{fP}^* m_n`, tip
-radius :math:`\\rho_{fP}^* m_n`. Its transverse section is obtained by stretching every length
-along the pitch line by :math:`1/\\cos\\beta`; the tip circle becomes an ellipse. Each transverse
+:math:`\pi m_n/2`, flank angle :math:`\alpha_n`, addendum (cutter) :math:`h_{fP}^* m_n`, tip
+radius :math:`\rho_{fP}^* m_n`. Its transverse section is obtained by stretching every length
+along the pitch line by :math:`1/\cos\beta`; the tip circle becomes an ellipse. Each transverse
 section of a helical gear is exactly the envelope of that planar section rolling on the
 reference circle, so one routine serves spur and helical gears.
 
 Envelope (Litvin & Fuentes, *Gear Geometry and Applied Theory*, §10.4): a rack point with unit
 normal :math:`n` generates the gear when its normal passes through the pitch point
 :math:`I = (0, r)`. With the rack translated by :math:`t` and the gear turned by
-:math:`\\varphi = -t/r` (rolling without slip),
+:math:`\varphi = -t/r` (rolling without slip),
 
 .. math::
-    (\\xi + t)\\, n_y - (y - r)\\, n_\\xi = 0 \\;\\Rightarrow\\;
-    t = (y - r)\\frac{n_\\xi}{n_y} - \\xi, \\qquad
-    \\mathbf{p}_{gear} = R(t/r)\\,(\\xi + t,\\; y)
+    (\xi + t)\, n_y - (y - r)\, n_\xi = 0 \;\Rightarrow\;
+    t = (y - r)\frac{n_\xi}{n_y} - \xi, \qquad
+    \mathbf{p}_{gear} = R(t/r)\,(\xi + t,\; y)
 
 Frame: gear centre at the origin, rack rolling line :math:`y = r`, rack datum line
-:math:`y = r + x m_n`; the cutter tooth at :math:`\\xi = 0` cuts the tooth space centred on
+:math:`y = r + x m_n`; the cutter tooth at :math:`\xi = 0` cuts the tooth space centred on
 the +y axis. Lengths [m], angles [rad].
 """
 
@@ -31,13 +31,25 @@ from gearpump.errors import GeometryError
 
 def rack_fillet_centre(normal_module, normal_pressure_angle, dedendum_coefficient,
                        root_fillet_coefficient):
-    r"""Centre of the cutter tip rounding in the rack's normal section.
+    r"""Return the centre of the cutter tip rounding in the rack's normal section.
 
     The rounding of radius :math:`\rho = \rho^* m_n` is tangent to the tip line
     :math:`\eta = -h^* m_n` and to the flank :math:`\xi = \pi m_n/4 + \eta\tan\alpha_n`:
 
     .. math:: \eta_c = -h^* m_n + \rho, \qquad
               \xi_c = \frac{\pi m_n}{4} + \eta_c \tan\alpha_n - \frac{\rho}{\cos\alpha_n}
+
+    Parameters
+    ----------
+    normal_module : float
+        Normal module :math:`m_n` [m].
+    normal_pressure_angle : float
+        Normal pressure angle :math:`\alpha_n` [rad].
+
+    dedendum_coefficient : float
+        Basic-rack dedendum :math:`h^*` [-] (the cutter's addendum, of :math:`m_n`).
+    root_fillet_coefficient : float
+        Cutter tip radius :math:`\rho^*` [-] (of :math:`m_n`).
 
     Returns
     -------
@@ -52,11 +64,23 @@ def rack_fillet_centre(normal_module, normal_pressure_angle, dedendum_coefficien
 
 
 def max_root_fillet_coefficient(normal_pressure_angle, dedendum_coefficient):
-    r"""Largest :math:`\rho^*` for which the two tip roundings of the cutter do not overlap.
+    r"""Return the largest :math:`\rho^*` for which the two tip roundings of the cutter do not overlap.
 
     Setting :math:`\xi_c = 0` in :func:`rack_fillet_centre`:
 
     .. math:: \rho^*_{max} = \frac{\pi/4 - h^*\tan\alpha_n}{1/\cos\alpha_n - \tan\alpha_n}
+
+    Parameters
+    ----------
+    normal_pressure_angle : float
+        Normal pressure angle :math:`\alpha_n` [rad].
+    dedendum_coefficient : float
+        Basic-rack dedendum :math:`h^*` [-].
+
+    Returns
+    -------
+    float
+        :math:`\rho^*_{max}` [-] (of :math:`m_n`).
     """
     t = np.tan(normal_pressure_angle)
     return float((np.pi / 4.0 - dedendum_coefficient * t) / (1.0 / np.cos(normal_pressure_angle) - t))
@@ -64,7 +88,7 @@ def max_root_fillet_coefficient(normal_pressure_angle, dedendum_coefficient):
 
 def rack_fillet_points(normal_module, normal_pressure_angle, helix_angle, dedendum_coefficient,
                        root_fillet_coefficient, normal_angle):
-    r"""Points of the cutter tip rounding in the transverse section, with their normals.
+    r"""Return points of the cutter tip rounding in the transverse section, with their normals.
 
     A point of the rounding whose outward normal makes the angle :math:`\varphi` with the
     pitch line (normal section, :math:`\varphi \in [-\pi/2, -\alpha_n]` from the tip line to
@@ -78,13 +102,28 @@ def rack_fillet_points(normal_module, normal_pressure_angle, helix_angle, dedend
 
     Parameters
     ----------
+    normal_module : float
+        Normal module :math:`m_n` [m].
+    normal_pressure_angle : float
+        Normal pressure angle :math:`\alpha_n` [rad].
+
+    helix_angle : float
+        Helix angle :math:`\beta` [rad].
+
+    dedendum_coefficient : float
+        Basic-rack dedendum :math:`h^*` [-] (the cutter's addendum, of :math:`m_n`).
+    root_fillet_coefficient : float
+        Cutter tip radius :math:`\rho^*` [-] (of :math:`m_n`).
+
     normal_angle : float or ndarray
         :math:`\varphi` [rad].
 
     Returns
     -------
-    xi, eta, n_xi, n_eta : ndarray
-        Positions [m] relative to the datum line and unnormalised normals.
+    xi, eta : ndarray
+        Positions [m] relative to the datum line.
+    n_xi, n_eta : ndarray
+        Unnormalised normals [-].
     """
     c = np.cos(helix_angle)
     rho = root_fillet_coefficient * normal_module
@@ -99,19 +138,51 @@ def rack_fillet_points(normal_module, normal_pressure_angle, helix_angle, dedend
 def rack_half_outline(normal_module, normal_pressure_angle, helix_angle, dedendum_coefficient,
                       root_fillet_coefficient, n_fillet=40, n_tip=6, flank_height=None,
                       n_flank=0, fillet_end=None):
-    r"""Right half of the cutter tooth in the transverse section, with outward normals.
+    r"""Return the right half of the cutter tooth in the transverse section, with outward normals.
 
     Points go from the tip centre along the tip land, round the tip (ellipse in the transverse
-    section) up to the normal angle ``fillet_end`` [rad] (default :math:`-\alpha_n`, the
-    tangent point with the straight flank; an undercut gear stops earlier, where its fillet
-    cuts the involute, :mod:`gearpump.geometry.undercut`), and optionally up the straight
-    flank for ``flank_height`` [m] above the tangent point (used only to verify the generated
-    involute against the analytic one).
+    section) up to the normal angle ``fillet_end`` (default :math:`-\alpha_n`, the tangent
+    point with the straight flank; an undercut gear stops earlier, where its fillet cuts the
+    involute, :mod:`gearpump.geometry.undercut`), and optionally up the straight flank (used
+    only to verify the generated involute against the analytic one).
+
+    Parameters
+    ----------
+    normal_module : float
+        Normal module :math:`m_n` [m].
+    normal_pressure_angle : float
+        Normal pressure angle :math:`\alpha_n` [rad].
+
+    helix_angle : float
+        Helix angle :math:`\beta` [rad].
+
+    dedendum_coefficient : float
+        Basic-rack dedendum :math:`h^*` [-] (the cutter's addendum, of :math:`m_n`).
+    root_fillet_coefficient : float
+        Cutter tip radius :math:`\rho^*` [-] (of :math:`m_n`).
+
+    n_fillet : int
+        Points on the tip rounding.
+    n_tip : int
+        Points on the tip land (when there is one).
+    flank_height : float or None
+        Height [m] of straight flank above the tangent point; None: none.
+    n_flank : int
+        Points on the straight flank (0: none).
+    fillet_end : float or None
+        Normal angle [rad] where the rounding ends; None: :math:`-\alpha_n`.
 
     Returns
     -------
-    xi, eta, n_xi, n_eta : ndarray
-        Positions [m] relative to the datum line and unnormalised normals.
+    xi, eta : ndarray
+        Positions [m] relative to the datum line.
+    n_xi, n_eta : ndarray
+        Unnormalised normals [-].
+
+    Raises
+    ------
+    GeometryError
+        Field ``root_fillet_coefficient``: the cutter tip roundings overlap.
     """
     m = normal_module
     alpha = normal_pressure_angle
@@ -181,9 +252,23 @@ def generate_from_rack(reference_radius, generating_shift, normal_module, xi, et
 
 
 def to_tooth_frame(points, teeth):
-    """Turn points [m] from the generation frame (cut space centred on +y) to the gear frame
-    of :mod:`gearpump.geometry.outline` (tooth 0 centred on +x, that space at
-    :math:`+\\pi/z`)."""
+    r"""Turn points from the generation frame to the gear frame of :mod:`gearpump.geometry.outline`.
+
+    The generation frame has the cut space centred on +y; the gear frame has tooth 0 centred
+    on +x and that space at :math:`+\pi/z`.
+
+    Parameters
+    ----------
+    points : array_like
+        Points (n, 2) [m] in the generation frame.
+    teeth : int
+        Tooth number :math:`z`.
+
+    Returns
+    -------
+    ndarray
+        Points (n, 2) [m] in the gear frame.
+    """
     rot = np.pi / teeth - np.pi / 2.0
     c, s = np.cos(rot), np.sin(rot)
     return np.asarray(points) @ np.array([[c, s], [-s, c]])
