@@ -1,15 +1,15 @@
-"""Sweep the transverse mesh frame over one mesh cycle and assemble per-revolution curves.
+r"""Sweep the transverse mesh frame over one mesh cycle and assemble per-revolution curves.
 
 Spur pairs need one transverse section; helical pairs are cut into axial slices, each the
-spur section turned by :math:`\\zeta\\tan\\beta / r_1` (:math:`\\zeta` axial position of the
+spur section turned by :math:`\zeta\tan\beta / r_1` (:math:`\zeta` axial position of the
 slice centre), rounded to the angular grid. Because every tooth pair is identical, one mesh
-cycle (:math:`2\\pi/z_1`) of frames gives the curves of every tooth space over a revolution.
+cycle (:math:`2\pi/z_1`) of frames gives the curves of every tooth space over a revolution.
 
 Numerical kinematic flow (independent of the closed form): between frames *n* and *n+1* the
-outlet-connected fluid changes by :math:`\\Delta A_{out}` (open outlet-side components, plus
+outlet-connected fluid changes by :math:`\Delta A_{out}` (open outlet-side components, plus
 trapped pockets while they shrink: ideal relief grooves), and
 
-.. math:: Q_{n+1/2} = -\\,b\\,\\omega_1\\,\\frac{\\Delta A_{out}}{\\Delta\\theta}
+.. math:: Q_{n+1/2} = -\,b\,\omega_1\,\frac{\Delta A_{out}}{\Delta\theta}
 
 The same is done for the inlet side; the two must agree (conservation of the fluid area).
 """
@@ -35,10 +35,42 @@ from gearpump.kinematics.mesh_frame import (
 
 @dataclass(frozen=True)
 class TransverseCycle:
-    """Per-unit-facewidth results of one mesh cycle of a transverse section.
+    r"""Per-unit-facewidth results of one mesh cycle of a transverse section.
 
-    Arrays over ``n_steps`` frames :math:`\\theta_n = n\\Delta\\theta` unless stated.
-    Areas [m^2], angles [rad], lengths [m].
+    Arrays over ``n_steps`` frames :math:`\theta_n = n\Delta\theta` unless stated.
+
+    Attributes
+    ----------
+    step : float
+        Angular step :math:`\Delta\theta` [rad] of the driving gear.
+    n_steps : int
+        Frames per mesh cycle.
+    space_curve1 : ndarray
+        (z1 n,) area [m^2] of gear-1 space 0 against :math:`\theta_1 = m\Delta\theta`.
+    space_curve2 : ndarray
+        (z2 n,) area [m^2] of gear-2 space 0 against :math:`\theta_1 = m\Delta\theta`.
+    trapped_area : ndarray
+        (n,) total trapped area [m^2].
+    trapped_count : ndarray
+        (n,) number of enclosed pockets [-].
+    outlet_rate : ndarray
+        (n,) :math:`-\mathrm{d}A_{out}/\mathrm{d}\theta` [m^2/rad] at the midpoints n+1/2.
+    inlet_rate : ndarray
+        (n,) :math:`\mathrm{d}A_{in}/\mathrm{d}\theta` [m^2/rad] at the midpoints.
+    pocket_minima : tuple
+        Minimum area [m^2] of every trapped pocket over its life.
+    space_full1 : float
+        Area [m^2] of a gear-1 space away from the mesh.
+    space_full2 : float
+        Area [m^2] of a gear-2 space away from the mesh.
+    min_flank_gap : ndarray
+        (n,) smallest non-contact flank gap [m] in the mesh.
+    point_k : ndarray
+        (n, 2) contact point K [m] of the space nearest the pitch point.
+    point_h : ndarray
+        (n, 2, 2) minimum-distance points H [m] (on gear 1, on gear 2).
+    contact_count : ndarray
+        (n,) number of loaded-flank contacts [-].
     """
 
     step: float
@@ -59,7 +91,7 @@ class TransverseCycle:
 
 
 def check_double_contact_resolved(pair: GearPair, step: float, requested_step: float) -> None:
-    r"""Refuse a step [rad] that cannot see the two-contact phase of the mesh cycle.
+    r"""Refuse a step that cannot see the two-contact phase of the mesh cycle.
 
     Two teeth are in contact for :math:`(\varepsilon_\alpha - 1)\,2\pi/z_1` of driving-gear
     rotation per cycle; a step longer than half of that can miss the trapped pocket and the
@@ -67,6 +99,20 @@ def check_double_contact_resolved(pair: GearPair, step: float, requested_step: f
     :math:`\varepsilon_\alpha = 1.001`-1.02 and 0.5 deg, 17 % for undercut 13/13 and 10/9
     pairs with 1.06 and 1.5 steps per window; within 1e-3 from two steps per window).
     Undercut pairs, whose contact ratio is cut on the shortened flank, reach such values.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (its contact ratio and tooth numbers).
+    step : float
+        The step [rad] the sweep would use.
+    requested_step : float
+        The step [rad] asked for, shown in the refusal.
+
+    Raises
+    ------
+    KinematicsError
+        Field ``angular_step``: the step is longer than half the two-contact window.
     """
     window = (pair.transverse_contact_ratio - 1.0) * 2.0 * math.pi / pair.teeth[0]
     if step > 0.5 * window:
@@ -80,7 +126,32 @@ def check_double_contact_resolved(pair: GearPair, step: float, requested_step: f
 
 def sweep_mesh_cycle(pair: GearPair, angular_step: float, flank_points: int = 120,
                      progress: bool = False) -> TransverseCycle:
-    """Compute :class:`TransverseCycle` at (about) ``angular_step`` [rad]."""
+    r"""Sweep the transverse mesh frame over one mesh cycle (module docstring).
+
+    The step is the mesh cycle :math:`2\pi/z_1` divided into a whole number (at least 8) of
+    frames, nearest to ``angular_step``.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+    angular_step : float
+        Requested driving-gear step [rad].
+    flank_points : int
+        Points per flank of the outline templates.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    TransverseCycle
+        The per-unit-facewidth curves of the cycle.
+
+    Raises
+    ------
+    KinematicsError
+        Field ``angular_step``: too coarse to see the two-contact phase.
+    """
     z1, z2 = pair.teeth
     pitch = 2 * math.pi / z1
     n = max(8, int(round(pitch / angular_step)))
@@ -212,7 +283,25 @@ def sweep_mesh_cycle(pair: GearPair, angular_step: float, flank_points: int = 12
 
 
 def slice_shifts(pair: GearPair, n_slices: int, step: float) -> np.ndarray:
-    """Grid shifts (integers) of the transverse sections of ``n_slices`` equal axial slices."""
+    r"""Return the grid shifts of the transverse sections of equal axial slices.
+
+    Each slice is the spur section turned by :math:`\zeta\tan\beta / r_1` at its centre
+    :math:`\zeta`, rounded to the angular grid.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (helix angle, facewidth, pitch radius).
+    n_slices : int
+        Number of equal axial slices.
+    step : float
+        Angular step [rad] of the grid.
+
+    Returns
+    -------
+    ndarray
+        Integer shifts [frames], one per slice (a single 0 for spur pairs or one slice).
+    """
     if pair.helix_angle == 0.0 or n_slices <= 1:
         return np.zeros(1, dtype=int)
     zeta = (np.arange(n_slices) + 0.5) / n_slices * pair.facewidth
