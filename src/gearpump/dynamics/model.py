@@ -37,8 +37,58 @@ MAX_STEPS_PER_PERIOD = 400_000  # equal to config.dynamics_schema.MAX_STEPS_PER_
 
 @dataclass(frozen=True)
 class DynamicsInputs:
-    """SI inputs of the dynamic model (built from a pump file by
-    :func:`gearpump.studies.inputs.dynamics_inputs`). None: derived (see the fields)."""
+    r"""SI inputs of the dynamic model of thesis Chapter 2.
+
+    Built from a pump file by :func:`gearpump.studies.inputs.dynamics_inputs`. None: derived
+    (see the fields).
+
+    Attributes
+    ----------
+    mesh_stiffness : float or None
+        Mesh stiffness :math:`k_m` [N/m]; None: the ISO 6336 mean per facewidth.
+    mesh_damping_ratio : float
+        Mesh damping ratio :math:`\zeta_m` [-].
+    bearing_stiffness_ratio : float
+        Bearing stiffness :math:`k_{xx}/k_m` [-].
+    bearing_stiffness_pattern : tuple
+        Per gear, the 2x2 stiffness ratios to :math:`k_{xx}` [-].
+    bearing_damping_pattern : tuple
+        Per gear, the 2x2 damping ratios [-] (times :math:`k_{xx}/\omega`).
+    bearing_load_angle : str or tuple of float
+        ``"auto"`` (from the static load) or the load angles [rad] of the two gears.
+    shaft_torsional_stiffness : float or None
+        Torsional stiffness [N m/rad] of the input shaft; None: from the shaft diameter.
+    shaft_diameter : float or None
+        Input-shaft diameter [m].
+    shaft_length : float
+        Input-shaft length [m].
+    shear_modulus : float
+        Shear modulus [Pa] of the shaft.
+    shaft_damping_ratio : float
+        Shaft damping ratio [-].
+    masses : tuple of float or None
+        Gear masses [kg]; None: from the gear bodies.
+    inertias : tuple of float or None
+        Gear polar inertias [kg m^2]; None: from the gear bodies.
+    density : float
+        Gear material density [kg/m^3].
+    pressurizing_zone_angle : float or None
+        Pressurizing-zone angle [rad]; None: from the pair (thesis §2.4.2).
+    steps_per_mesh_period : int or None
+        Fixed RK4 steps per mesh period; None: from the eigenvalues.
+    steady_state_tolerance : float
+        Relative change [-] between periods that counts as steady.
+    max_mesh_periods : int
+        Mesh periods simulated at most.
+    drag : tuple of float
+        Drag law (a1 [N s/m (rad/s)^a2], a2 [-], a3 [N s/m]) of thesis Eqn 18.
+    outlet_port_angle : float
+        Angle [rad] from the line of centres to the outlet-port edge.
+    axial_slices : int
+        Axial slices of a helical pair.
+    inlet_pressure : float
+        Absolute inlet pressure [Pa].
+    """
 
     mesh_stiffness: float | None            # k_m [N/m]; None: ISO 6336 mean per facewidth
     mesh_damping_ratio: float               # zeta_m [-]
@@ -65,7 +115,25 @@ class DynamicsInputs:
 
 
 def model_parameters(d: DynamicsInputs, pair: GearPair) -> DynamicParameters:
-    """SI parameters of the dynamic model (thesis Eqns 1-8) from its inputs and the pair."""
+    """Return the SI parameters of the dynamic model (thesis Eqns 1-8).
+
+    Parameters
+    ----------
+    d : DynamicsInputs
+        The inputs of the model.
+    pair : GearPair
+        The gear pair.
+
+    Returns
+    -------
+    DynamicParameters
+        Masses, stiffnesses, damping and drag of the 6-DOF model.
+
+    Raises
+    ------
+    ModelError
+        Field ``shaft_torsional_stiffness``: neither it nor the shaft diameter is given.
+    """
     if d.masses is not None and d.inertias is not None:
         masses, inertias = d.masses, d.inertias
     else:
@@ -96,7 +164,39 @@ def model_parameters(d: DynamicsInputs, pair: GearPair) -> DynamicParameters:
 
 @dataclass(frozen=True)
 class OperatingSetup:
-    """Everything the integrator needs for one operating point."""
+    """Everything the integrator needs for one operating point.
+
+    Attributes
+    ----------
+    speed : float
+        Driving-gear speed [rad/s].
+    outlet_pressure : float
+        Absolute outlet pressure [Pa].
+    pressure_rise : float
+        Outlet minus inlet pressure [Pa].
+    overpressure : float
+        Peak trapped overpressure [Pa] (thesis Eqn 25).
+    load_angles : tuple
+        Bearing load angles [rad] of the two gears.
+    period : float
+        Mesh period [s].
+    steps : int
+        RK4 steps per mesh period.
+    table : ndarray
+        (n_table, 6) external-force table [N, N, N m per gear] over the mesh cycle.
+    minv : ndarray
+        (6, 6) inverse mass matrix [1/kg, 1/(kg m^2)].
+    c_bear : ndarray
+        (6, 6) damping matrix [N s/m, N m s/rad] of the bearings and shaft, no mesh.
+    k_bear : ndarray
+        (6, 6) stiffness matrix [N/m, N m/rad] of the bearings and shaft, no mesh.
+    q0 : ndarray
+        (6,) start displacements [m, rad] from the linear periodic response.
+    v0 : ndarray
+        (6,) start velocities [m/s, rad/s].
+    natural_frequencies : ndarray
+        Natural frequencies [Hz] of the linearised model.
+    """
 
     speed: float                # [rad/s]
     outlet_pressure: float      # [Pa] absolute
@@ -115,7 +215,23 @@ class OperatingSetup:
 
 
 class DynamicModel:
-    """The 6-DOF model of one pump (thesis Eqns 1-8)."""
+    """The 6-DOF model of one pump (thesis Eqns 1-8).
+
+    Parameters
+    ----------
+    inputs : DynamicsInputs
+        The inputs of the model.
+    pair : GearPair
+        The gear pair.
+    n_table : int
+        Frames of the unit load tables over the mesh cycle.
+
+    Raises
+    ------
+    ModelError
+        Field ``outlet_port_angle`` (port edge inside the mesh zone) or
+        ``pressurizing_zone_angle`` (outlet plus pressurizing zone of 180 deg or more).
+    """
 
     def __init__(self, inputs: DynamicsInputs, pair: GearPair, n_table: int = 1024):
         self.inputs = inputs
@@ -143,10 +259,12 @@ class DynamicModel:
             axial_slices=slices)
 
     def _too_many_steps(self, speed, steps, limiting) -> ModelError:
-        """The refusal of a point that needs more than MAX_STEPS_PER_PERIOD RK4 steps, blamed
-        on the input really at fault: a stiff oscillatory mode comes from the mesh stiffness
-        and the masses; an over-damped (real) eigenvalue from the bearing damping
-        pattern x k_xx / omega, which grows as the speed falls."""
+        """Return the refusal of a point that needs more than MAX_STEPS_PER_PERIOD RK4 steps.
+
+        It is blamed on the input really at fault: a stiff oscillatory mode comes from the mesh
+        stiffness and the masses; an over-damped (real) eigenvalue from the bearing damping
+        pattern x k_xx / omega, which grows as the speed falls.
+        """
         rpm = speed * 60 / (2 * math.pi)
         kind, rate = limiting
         need = f"needs {steps} RK4 steps per mesh period (limit {MAX_STEPS_PER_PERIOD})"
@@ -165,17 +283,50 @@ class DynamicModel:
             "{bearing_stiffness_ratio} and {bearing_damping_pattern}")
 
     def mesh_frequency(self, speed: float) -> float:
-        """[Hz] for a driving speed [rad/s]."""
+        r"""Return the mesh frequency :math:`z_1\omega/(2\pi)`.
+
+        Parameters
+        ----------
+        speed : float
+            Driving-gear speed [rad/s].
+
+        Returns
+        -------
+        float
+            Mesh frequency [Hz].
+        """
         return self.pair.teeth[0] * speed / (2 * math.pi)
 
     def setup(self, speed: float, outlet_pressure: float, trap: TrappedPressureLaw,
               steps_per_period: int | None = None,
               check_steps: bool = True) -> OperatingSetup:
-        """Tables, matrices, linear periodic start and step count for one operating point.
+        """Return the tables, matrices, linear periodic start and step count for one operating point.
 
-        A point the explicit integrator cannot afford is refused (:class:`ModelError` on
-        ``speed`` or ``mesh_stiffness``); ``check_steps=False`` skips that check (modal
-        analyses integrate nothing).
+        A point the explicit integrator cannot afford is refused; ``check_steps=False`` skips
+        that check (modal analyses integrate nothing).
+
+        Parameters
+        ----------
+        speed : float
+            Driving-gear speed [rad/s].
+        outlet_pressure : float
+            Absolute outlet pressure [Pa].
+        trap : TrappedPressureLaw
+            The trapped-pressure law (thesis Fig. 12, Eqn 25).
+        steps_per_period : int or None
+            RK4 steps per mesh period (never below the stability limit); None: the inputs'.
+        check_steps : bool
+            Refuse a point that needs more than :data:`MAX_STEPS_PER_PERIOD` steps.
+
+        Returns
+        -------
+        OperatingSetup
+            Everything the integrator needs.
+
+        Raises
+        ------
+        ModelError
+            Field ``speed`` or ``mesh_stiffness``: too many RK4 steps per mesh period.
         """
         p = self.params
         dp = outlet_pressure - self.inputs.inlet_pressure
@@ -214,10 +365,36 @@ RK4_OSCILLATORY_LIMIT = 0.5
 
 
 def stable_steps(m, c, k, period, return_limit: bool = False):
-    """Fixed RK4 steps per period from the eigenvalues of the first-order system.
+    r"""Return the fixed RK4 steps per period from the eigenvalues of the first-order system.
 
-    With ``return_limit`` also ``(kind, |lambda|)`` of the eigenvalue that sets the step:
-    ``"real"`` (over-damped) or ``"oscillatory"``.
+    The step keeps :math:`|h\lambda|` within :data:`RK4_REAL_LIMIT` for (nearly) real
+    eigenvalues and :data:`RK4_OSCILLATORY_LIMIT` for oscillatory ones.
+
+    Parameters
+    ----------
+    m : ndarray
+        (6, 6) mass matrix [kg, kg m^2].
+    c : ndarray
+        (6, 6) damping matrix [N s/m, N m s/rad].
+    k : ndarray
+        (6, 6) stiffness matrix [N/m, N m/rad].
+    period : float
+        Period [s].
+    return_limit : bool
+        Also return the eigenvalue that sets the step.
+
+    Returns
+    -------
+    steps : int
+        RK4 steps per period.
+    limit : tuple
+        Only with ``return_limit``: ``(kind, |lambda|)`` [-, 1/s], kind ``"real"``
+        (over-damped) or ``"oscillatory"``.
+
+    Raises
+    ------
+    ModelError
+        Field ``dynamic_model``: non-finite eigenvalues.
     """
     a = np.block([[np.zeros((6, 6)), np.eye(6)],
                   [-np.linalg.solve(m, k), -np.linalg.solve(m, c)]])
@@ -238,19 +415,67 @@ def stable_steps(m, c, k, period, return_limit: bool = False):
 
 
 def harmonics(signal: np.ndarray, n: int = N_HARMONICS) -> np.ndarray:
-    """Amplitudes of harmonics 1..n of a signal sampled over exactly one period."""
+    """Return the amplitudes of harmonics 1..n of a signal sampled over exactly one period.
+
+    Parameters
+    ----------
+    signal : ndarray
+        Samples (..., N) [any unit] over one period.
+    n : int
+        Number of harmonics.
+
+    Returns
+    -------
+    ndarray
+        Amplitudes (..., n) [units of signal].
+    """
     spec = np.fft.rfft(signal, axis=-1) / signal.shape[-1]
     return 2.0 * np.abs(spec[..., 1:n + 1])
 
 
 def true_rms(amplitudes: np.ndarray) -> np.ndarray:
-    """RMS of the sum of harmonics with amplitudes A_v: sqrt(sum A_v^2 / 2) (see SEED-NOTES on
-    thesis Eqn 22, which prints the sum of squares without the root)."""
+    r"""Return the RMS of a sum of harmonics, :math:`\sqrt{\sum A_v^2 / 2}` (thesis Eqn 22).
+
+    The thesis prints the sum of squares without the root (SEED-NOTES).
+
+    Parameters
+    ----------
+    amplitudes : ndarray
+        Harmonic amplitudes :math:`A_v` (..., n) [units of the signal].
+
+    Returns
+    -------
+    ndarray
+        RMS (...) [units of the signal].
+    """
     return np.sqrt(0.5 * np.sum(amplitudes ** 2, axis=-1))
 
 
 def postprocess(setup: OperatingSetup, params: DynamicParameters, q, v, fm, delta):
-    """Metrics of one steady-state period (arrays over SAMPLES_PER_PERIOD samples)."""
+    """Return the metrics of one steady-state period (arrays over SAMPLES_PER_PERIOD samples).
+
+    Parameters
+    ----------
+    setup : OperatingSetup
+        The operating point (its bearing matrices).
+    params : DynamicParameters
+        The model parameters (its half backlash).
+    q : ndarray
+        (N, 6) displacements [m, rad].
+    v : ndarray
+        (N, 6) velocities [m/s, rad/s].
+    fm : ndarray
+        (N,) mesh force [N].
+    delta : ndarray
+        (N,) dynamic transmission error [m] along the line of action.
+
+    Returns
+    -------
+    dict
+        ``mesh_force`` [N], ``dte`` [m], ``bearing_force`` (2 gears, [LOA, OLOA], N) [N], their
+        harmonics 1-5 and true RMS, means, ``contact_loss_fraction`` and
+        ``back_contact_fraction`` [-], ``impacts_per_period``.
+    """
     b = params.half_backlash
     bearing = np.empty((2, 2, q.shape[0]))  # gear, [LOA (y), OLOA (x)], time
     for i in range(2):

@@ -15,8 +15,28 @@ def simulate_setups(model: DynamicModel, setups: list[OperatingSetup], progress:
                     chunk: int = 16):
     """Integrate every setup to its periodic steady state (numba threads over the points).
 
-    Returns a list of metric dicts (:func:`gearpump.dynamics.model.postprocess`) with
-    ``periods`` (simulated mesh periods) and ``converged`` added.
+    Parameters
+    ----------
+    model : DynamicModel
+        The model (its parameters and steady-state settings).
+    setups : list of OperatingSetup
+        The operating points.
+    progress : bool
+        Show a progress bar.
+    chunk : int
+        Points integrated together.
+
+    Returns
+    -------
+    list of dict
+        Per point, the metrics of :func:`gearpump.dynamics.model.postprocess` with
+        ``periods`` (simulated mesh periods), ``converged`` and ``state`` (q [m, rad],
+        v [m/s, rad/s]) added.
+
+    Raises
+    ------
+    ConvergenceError
+        Field ``steps_per_mesh_period``: the integration diverged.
     """
     p = model.params
     tol = model.inputs.steady_state_tolerance
