@@ -36,6 +36,15 @@ DOCUMENTED = (
     "results/micromotion.py", "results/protocol.py", "results/validation.py",
     "config/diagnostics.py", "config/grooves.py", "config/loader.py", "config/tables.py",
     "config/units.py", "config/validators.py",
+    # second round
+    "atomic_files.py", "budget.py", "jit_cache.py", "parallel.py",
+    "geometry/gear_pair.py", "geometry/generation.py", "kinematics/sweep.py",
+    "dynamics/model.py", "dynamics/response.py",
+    "bearings/bushing.py", "numerics/anderson.py",
+    "loads/analytical.py", "loads/boundary.py", "loads/drag.py", "loads/helical.py",
+    "loads/inputs.py", "loads/mesh_force.py", "loads/pressure_methods.py",
+    "studies/drag.py", "studies/dynamics.py", "studies/geometry.py", "studies/inputs.py",
+    "studies/micromotion.py", "studies/validation.py",
 )
 
 SECTION = re.compile(r"^(?P<title>[A-Z][A-Za-z ]+)\n-{3,}\n", re.MULTILINE)
@@ -211,3 +220,23 @@ def test_the_checks_fail_on_a_bad_docstring():
                     ).body[0]
     with pytest.raises(AssertionError, match="lists"):
         test_class_lists_its_fields_with_units("C", cls)
+
+
+def control_characters(source: str) -> list[tuple[int, str]]:
+    """``(line, char)`` of each control character (other than a newline) in a docstring."""
+    found = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            doc = ast.get_docstring(node, clean=False) or ""
+            found += [(getattr(node, "lineno", 1), repr(c)) for c in doc
+                      if ord(c) < 32 and c not in "\n"]
+    return found
+
+
+def test_docstrings_hold_no_control_characters():
+    """A backslash in a non-raw docstring turns ``\\alpha`` into a bell: use ``r\"\"\"``."""
+    bad = {rel: found for rel in DOCUMENTED
+           if (found := control_characters((SRC / rel).read_text(encoding="utf-8")))}
+    assert not bad, bad
+    assert control_characters('def f():\n    """:math:`\\varepsilon_\\alpha`."""\n') == [
+        (1, "'\\x0b'"), (1, "'\\x07'")]

@@ -14,11 +14,30 @@ OPTIONAL = {"flow": "m^3/s", "volumetric_efficiency": "1"}
 
 
 def fit_drag(pump: PumpInput, tests_path):
-    """Fit ``c = a1 w^-a2 + a3`` (thesis Eqn 18) to the drag coefficients of the tests (Eqn 17).
+    r"""Fit :math:`c = a_1\omega^{-a_2} + a_3` (thesis Eqn 18) to the tests' drag coefficients.
 
-    The theoretical flow is the measured flow over the measured volumetric efficiency when the
-    CSV has both columns, else the closed-form displacement times the speed. Returns a
-    :class:`~gearpump.results.drag.DragFitResult`.
+    The coefficients come from thesis Eqn 17. The theoretical flow is the measured flow over
+    the measured volumetric efficiency when the CSV has both columns, else the closed-form
+    displacement times the speed.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+    tests_path : str or Path
+        CSV of performance tests: ``speed``, ``delta_p``, ``torque``, optional ``flow`` and
+        ``volumetric_efficiency`` (units in the headers).
+
+    Returns
+    -------
+    DragFitResult
+        The drag coefficients [N s/m] per test and the fit.
+
+    Raises
+    ------
+    InputError
+        Non-positive speeds, an efficiency column without flow or outside (0, 1], a torque
+        below the hydraulic torque, or a failed fit.
     """
     from gearpump.config.tables import read_table
     from gearpump.kinematics.closed_form import displacement_closed_form

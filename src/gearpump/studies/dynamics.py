@@ -20,14 +20,41 @@ RPM = 2 * math.pi / 60
 
 
 def build_model(pump: PumpInput) -> DynamicModel:
-    """The dynamic model of ``pump`` (:func:`gearpump.studies.inputs.dynamic_model`)."""
+    """Return the dynamic model of ``pump`` (:func:`gearpump.studies.inputs.dynamic_model`).
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    Returns
+    -------
+    DynamicModel
+        The 6-DOF model (thesis Eqns 1-8).
+    """
     return dynamic_model(pump)
 
 
 @edge_keys(PUMP_KEYS)
 def run_modal(pump: PumpInput, speeds_rpm=None) -> ModalResult:
-    """Natural frequencies and modes at the pump's operating point, plus the frequencies over
-    a speed range for the Campbell diagram (bearing damping and load direction vary)."""
+    """Run the modal analysis of the linearised model (thesis §2.4.1).
+
+    Natural frequencies and modes at the pump's operating point, plus the frequencies over a
+    speed range for the Campbell diagram (bearing damping and load direction vary).
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    speeds_rpm : array_like or None
+        Speeds [rpm] of the Campbell diagram; None: 500 to 6000 rpm in 56 points.
+
+    Returns
+    -------
+    ModalResult
+        Frequencies [Hz], modes, participation and the Campbell diagram.
+    """
     model = build_model(pump)
     speed = pump.operating.speed
     setup = model.setup(speed, pump.operating.outlet_pressure, trapped_law(pump), check_steps=False)
@@ -50,11 +77,33 @@ def run_modal(pump: PumpInput, speeds_rpm=None) -> ModalResult:
 def run_sweep(pump: PumpInput, speeds_rpm, outlet_pressures, trap: str | None = None,
               progress: bool = False, speed_key: str = "operating.speed",
               trap_key: str = "trap") -> SweepResult:
-    """Forced response over speeds [rpm] x outlet pressures [Pa, absolute].
+    """Run the forced response over speeds x outlet pressures (thesis §2.4.2).
 
-    ``speed_key`` names where the speeds came from (``"--speeds"`` from the CLI), for the
-    refusal of a point too slow for the explicit integrator; ``trap_key`` where ``trap``
-    came from (``"--trap"`` from the CLI), for the refusal of an unknown trap case.
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    speeds_rpm : array_like
+        Driving-gear speeds [rpm].
+    outlet_pressures : array_like
+        Absolute outlet pressures [Pa].
+    trap : str or None
+        Trapped-pressure case (:func:`gearpump.studies.inputs.trapped_law`); None: the pump
+        file's.
+    progress : bool
+        Show a progress bar.
+    speed_key : str
+        Where the speeds came from (``"--speeds"`` from the CLI), for the refusal of a point too
+        slow for the explicit integrator.
+    trap_key : str
+        Where ``trap`` came from (``"--trap"`` from the CLI), for the refusal of an unknown
+        trap case.
+
+    Returns
+    -------
+    SweepResult
+        Mesh-force, DTE and bearing-force metrics on the (outlet_pressure, speed) grid.
     """
     t0 = time.perf_counter()
     model = build_model(pump)

@@ -22,14 +22,40 @@ DISPLACEMENT_WARNING_TOLERANCE = 0.01
 
 
 def gear_pair_from_input(gears: GearsInput) -> GearPair:
-    """Build the :class:`GearPair` of a validated ``[gears]`` section (refusals name
-    ``gears.*``; :func:`gearpump.studies.inputs.gear_pair`)."""
+    """Build the :class:`GearPair` of a validated ``[gears]`` section.
+
+    Refusals name ``gears.*`` (:func:`gearpump.studies.inputs.gear_pair`).
+
+    Parameters
+    ----------
+    gears : GearsInput
+        A validated ``[gears]`` section.
+
+    Returns
+    -------
+    GearPair
+        The derived, checked geometry.
+    """
     return gear_pair(gears)
 
 
 @dataclass(frozen=True)
 class CheckReport:
-    """What ``gearpump check`` reports: the pair, fast derived numbers and warnings."""
+    """What ``gearpump check`` reports: the pair, fast derived numbers and warnings.
+
+    Attributes
+    ----------
+    pump : PumpInput
+        The validated pump file.
+    pair : GearPair
+        Its gear pair.
+    displacement_closed_form : float
+        Displacement [m^3/rev] from the closed form.
+    flow_irregularity_closed_form : float
+        Flow irregularity [-] from the closed form.
+    warnings : tuple of str
+        Legal but suspicious values, one sentence each.
+    """
 
     pump: PumpInput
     pair: GearPair
@@ -38,6 +64,14 @@ class CheckReport:
     warnings: tuple[str, ...] = field(default_factory=tuple)
 
     def to_dict(self) -> dict:
+        """Return a plain-SI summary (the CLI JSON output).
+
+        Returns
+        -------
+        dict
+            The pump's name and source, :meth:`GearPair.to_dict`, the closed-form displacement
+            [m^3/rev] and flow irregularity [-], the bore radii [m] and the warnings.
+        """
         out = {"pump": self.pump.pump.name, "source": self.pump.source}
         out.update(self.pair.to_dict())
         out["displacement_closed_form_m3_per_rev"] = self.displacement_closed_form
@@ -49,7 +83,23 @@ class CheckReport:
 
 
 def collect_warnings(pump: PumpInput, pair: GearPair, displacement: float) -> list[str]:
-    """Legal but suspicious values, one sentence each."""
+    """Return the legal but suspicious values of a pump, one sentence each.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    pair : GearPair
+        Its gear pair.
+    displacement : float
+        Displacement [m^3/rev] from the geometry.
+
+    Returns
+    -------
+    list of str
+        The warnings.
+    """
     warnings = pair.undercut_warnings()
     stated = pump.pump.stated_displacement
     if stated is not None:
@@ -77,7 +127,23 @@ def collect_warnings(pump: PumpInput, pair: GearPair, displacement: float) -> li
 
 @edge_keys(PUMP_KEYS)
 def check_pump(pump: PumpInput) -> CheckReport:
-    """Validate the geometry of a pump (raises InputError) and report fast derived values."""
+    """Validate the geometry of a pump and report fast derived values.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    Returns
+    -------
+    CheckReport
+        The pair, the closed-form displacement and flow irregularity, and the warnings.
+
+    Raises
+    ------
+    InputError
+        When the geometry cannot work; the field is a pump-file key.
+    """
     pair = gear_pair_from_input(pump.gears)
     disp = displacement_closed_form(pair)
     irr = flow_irregularity_closed_form(pair, axial_slices=pump.kinematics.axial_slices)
@@ -88,7 +154,21 @@ def check_pump(pump: PumpInput) -> CheckReport:
 
 @edge_keys(PUMP_KEYS)
 def run_geometry(pump: PumpInput, progress: bool = False) -> GeometryResult:
-    """Full geometry + kinematics analysis of a pump at its ``[kinematics]`` settings."""
+    """Run the full geometry and kinematics analysis of a pump at its ``[kinematics]`` settings.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    GeometryResult
+        The pair, the kinematics and the warnings.
+    """
     report = check_pump(pump)
     ks = pump.kinematics
     kin = analyse_kinematics(report.pair, speed=pump.operating.speed,

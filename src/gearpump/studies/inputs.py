@@ -66,10 +66,23 @@ CLI_FLAGS: dict[str, str] = {"max_time": "--max-time"}
 
 @contextlib.contextmanager
 def edge_keys(names: dict[str, str] = PUMP_KEYS):
-    """Re-raise a :class:`~gearpump.errors.DomainError` of the enclosed core calls with its
-    fields shown under ``names`` (same class: a ConvergenceError stays one, and an
-    InputError); also a decorator. Names given by an inner ``edge_keys`` win, so a study can
-    say ``speed -> "--speeds"`` while the CLI around it says ``max_time -> "--max-time"``."""
+    """Re-raise the core's refusals with their fields shown as pump-file keys (also a decorator).
+
+    A :class:`~gearpump.errors.DomainError` of the enclosed core calls is raised again with
+    its fields shown under ``names``, of the same class (a ConvergenceError stays one, and an
+    InputError). Names given by an inner ``edge_keys`` win, so a study can say
+    ``speed -> "--speeds"`` while the CLI around it says ``max_time -> "--max-time"``.
+
+    Parameters
+    ----------
+    names : dict of str to str
+        Core field -> the name the user knows (default :data:`PUMP_KEYS`).
+
+    Yields
+    ------
+    None
+        Control to the enclosed core calls.
+    """
     try:
         yield
     except DomainError as exc:
@@ -82,21 +95,53 @@ def edge_keys(names: dict[str, str] = PUMP_KEYS):
 # ----------------------------------------------------------------------------- geometry
 
 def gear_pair_arguments(gears: GearsInput) -> dict:
-    """The keyword arguments of :func:`~gearpump.geometry.gear_pair.build_gear_pair` (SI)."""
+    """Return the keyword arguments of :func:`~gearpump.geometry.gear_pair.build_gear_pair`.
+
+    Parameters
+    ----------
+    gears : GearsInput
+        A validated ``[gears]`` section.
+
+    Returns
+    -------
+    dict
+        The arguments of :data:`GEAR_FIELDS`, in SI units.
+    """
     return {name: getattr(gears, name) for name in GEAR_FIELDS}
 
 
 @edge_keys(PUMP_KEYS)
 def gear_pair(gears: GearsInput) -> GearPair:
-    """The :class:`GearPair` of a validated ``[gears]`` section; refusals name ``gears.*``."""
+    """Return the :class:`GearPair` of a validated ``[gears]`` section; refusals name ``gears.*``.
+
+    Parameters
+    ----------
+    gears : GearsInput
+        A validated ``[gears]`` section.
+
+    Returns
+    -------
+    GearPair
+        The derived, checked geometry.
+    """
     return build_gear_pair(**gear_pair_arguments(gears))
 
 
 # ----------------------------------------------------------------------------- LP tables
 
 def table_inputs(pump: PumpInput) -> TableInputs:
-    """The LP table builder's inputs besides the pair and the grooves: port angles [rad],
-    angular step [rad], flank points."""
+    """Return the LP table builder's inputs besides the pair and the grooves.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    Returns
+    -------
+    TableInputs
+        Port angles [rad], angular step [rad] and flank points.
+    """
     return TableInputs(outlet_port_angle=pump.casing.outlet_port_angle,
                        inlet_port_angle=pump.casing.inlet_port_angle,
                        angular_step=pump.kinematics.angular_step,
@@ -106,8 +151,21 @@ def table_inputs(pump: PumpInput) -> TableInputs:
 # ----------------------------------------------------------------------------- dynamics
 
 def dynamics_inputs(pump: PumpInput) -> DynamicsInputs:
-    """The dynamic model's SI inputs: ``[dynamics]``, the outlet port angle, the axial
-    slices of a helical pair and the inlet pressure."""
+    """Return the dynamic model's SI inputs.
+
+    From ``[dynamics]``, the outlet port angle, the axial slices of a helical pair and the
+    inlet pressure.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    Returns
+    -------
+    DynamicsInputs
+        The frozen inputs of the dynamic model.
+    """
     d = pump.dynamics
     values = {name: getattr(d, name) for name in _DYNAMICS_SECTION_FIELDS}
     return DynamicsInputs(**values, drag=(d.drag_a1, d.drag_a2, d.drag_a3),
@@ -118,15 +176,50 @@ def dynamics_inputs(pump: PumpInput) -> DynamicsInputs:
 
 @edge_keys(PUMP_KEYS)
 def dynamic_model(pump: PumpInput, n_table: int = 1024) -> DynamicModel:
-    """The 6-DOF model of ``pump`` (its pair and its dynamics inputs)."""
+    """Return the 6-DOF model of ``pump`` (thesis Eqns 1-8), from its pair and dynamics inputs.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    n_table : int
+        Frames of the unit load tables over the mesh cycle.
+
+    Returns
+    -------
+    DynamicModel
+        The model; refusals name pump-file keys.
+    """
     return DynamicModel(dynamics_inputs(pump), gear_pair(pump.gears), n_table=n_table)
 
 
 def trapped_law(pump: PumpInput, case: str | None = None,
                 case_key: str = "trap") -> TrappedPressureLaw:
-    """The peak-overpressure law named by ``case`` (default: the pump file's choice);
-    ``case_key`` names where ``case`` came from (the edge passes its own name), for the
-    refusal of an unknown case."""
+    """Return the peak-overpressure law named by ``case`` (thesis Fig. 12).
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    case : str or None
+        ``"none"`` or a key of ``[dynamics.trap_cases]``; None: the pump file's
+        ``dynamics.trapped_pressure``.
+    case_key : str
+        Where ``case`` came from (the edge passes its own name), for the refusal of an unknown
+        case.
+
+    Returns
+    -------
+    TrappedPressureLaw
+        The law.
+
+    Raises
+    ------
+    InputError
+        Field ``case_key``: an unknown case.
+    """
     if case is None:
         case, case_key = pump.dynamics.trapped_pressure, "dynamics.trapped_pressure"
     if case == "none":

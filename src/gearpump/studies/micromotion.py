@@ -1,5 +1,6 @@
-"""Gear micromotion coupled with the LP model (thesis §3.3 Eqns 33-34 and the missing §3.6):
-the orchestration of the coupled loop.
+r"""Gear micromotion coupled with the LP model (thesis §3.3 Eqns 33-34 and the missing §3.6).
+
+The orchestration of the coupled loop.
 
 Each gear is held by two bushings and loaded in its plane (4 DOF in all) by the pressure
 force from the LP pressures (CM, :mod:`gearpump.loads.pressure_methods`), the mesh force
@@ -8,8 +9,8 @@ along the line of action from the moment balance of the driven gear (thesis Eqns
 half. The gear inertia is neglected (Eqn 33) but not the squeeze film: the gear-centre
 offsets over the mesh cycle are the periodic journal orbits under those loads
 (:func:`gearpump.bearings.bushing.journal_orbits`). The casing bore is taken concentric with
-the bushings, so the offset changes the tip gaps, :math:`h = c_r - \\mathbf e_i\\cdot
-\\hat{\\mathbf r}` (:func:`gearpump.lp.network.tip_gaps`).
+the bushings, so the offset changes the tip gaps, :math:`h = c_r - \mathbf e_i\cdot
+\hat{\mathbf r}` (:func:`gearpump.lp.network.tip_gaps`).
 
 Coupled solution (designed here: §3.6 is not in the text): LP with centred gears -> loads ->
 journal orbits -> tip gaps -> LP again, starting from the previous pressures, until the RMS
@@ -48,8 +49,11 @@ RELAXATION = 0.3
 
 
 def _positions(sol, pair, pump, speeds, viscosity):
-    """Gear-centre offsets (n, 2, 2) and bushing eccentricity ratios (n, 2) for the loads of
-    an LP solution: the periodic journal orbits under the pressure and mesh forces."""
+    """Return the gear-centre offsets and bushing eccentricity ratios for an LP solution's loads.
+
+    The periodic journal orbits under the pressure and mesh forces: offsets (n, 2, 2) [m] and
+    eccentricity ratios (n, 2) [-].
+    """
     loads = LOAD_METHODS["CM"](load_inputs(sol, pair, pump.lp.hydromechanical_efficiency))
     applied = bushing_loads(loads["force"], loads["mesh_force"])   # per bushing, two per gear
     frame_time = sol.tables.step / abs(speeds[0])
@@ -57,15 +61,20 @@ def _positions(sol, pair, pump, speeds, viscosity):
 
 
 def _rms_change(new, old) -> float:
-    """RMS over the frames and gears of the change of the gear-centre position [m]. (Where the
-    bushing load passes close to zero its direction, and so the position, swings with small
-    load changes; the RMS keeps those few frames from stalling the iteration.)"""
+    """Return the RMS over the frames and gears of the change of the gear-centre position [m].
+
+    Where the bushing load passes close to zero its direction, and so the position, swings
+    with small load changes; the RMS keeps those few frames from stalling the iteration.
+    """
     return float(np.sqrt(np.mean(np.sum((new - old) ** 2, axis=-1))))
 
 
 def _min_tip_clearance(tables, radial_clearance, ecc) -> list[float]:
-    """Smallest tip gap [m] of each gear over the sealed tips of the cycle, with the gear
-    centres at the offsets ``ecc`` (n, 2, 2) [m] (:func:`gearpump.lp.network.tip_gaps`)."""
+    """Return the smallest tip gap [m] of each gear over the sealed tips of the cycle.
+
+    With the gear centres at the offsets ``ecc`` (n, 2, 2) [m]
+    (:func:`gearpump.lp.network.tip_gaps`).
+    """
     z1 = tables.teeth[0]
     out = []
     for g in (0, 1):
@@ -89,9 +98,35 @@ def _to_grid(values, n_new):
 
 def run_micromotion(pump: PumpInput, progress: bool = False,
                     use_cache: bool = True, workers: int = 1) -> MicromotionSolution:
-    """The coupled solution. With a step finer than 0.75 deg the coupling iterates on a 1 deg
-    grid first (cheap), then on the fine grid from the interpolated positions. ``workers``:
-    processes that build the geometry tables when they are not cached (1: none)."""
+    """Return the coupled LP / micromotion solution (thesis §3.3 Eqns 33-34; §3.6 missing).
+
+    With a step finer than 0.75 deg the coupling iterates on a 1 deg grid first (cheap), then
+    on the fine grid from the interpolated positions.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside), with a ``[bearings]`` section.
+    progress : bool
+        Show a progress bar.
+    use_cache : bool
+        Read and write the LP geometry tables in the cache.
+    workers : int
+        Processes that build the geometry tables when they are not cached (1: none).
+
+    Returns
+    -------
+    MicromotionSolution
+        The result, the centred solution, the gear-centre offsets [m], eccentricity ratios
+        [-], minimum tip clearances [m], iterations and residual [m].
+
+    Raises
+    ------
+    InputError
+        Field ``bearings``: no ``[bearings]`` section.
+    ConvergenceError
+        Field ``lp.micromotion_iterations``: the coupling did not converge.
+    """
     from gearpump.fluid.properties import oil_state
 
     if pump.bearings is None:

@@ -1,15 +1,17 @@
-"""Measured-data validation of the LP model (thesis §3.7-3.8): a batch of nominally identical
-pumps, each with its measured clearances, tested at several speeds and pressures.
+r"""Measured-data validation of the LP model (thesis §3.7-3.8).
+
+A batch of nominally identical pumps, each with its measured clearances, tested at several
+speeds and pressures.
 
 Each row of the test table is simulated with its own clearances and operating point; the
 predicted volumetric efficiency is compared with the measured one on the same definition
 (docs/efficiency.md §4): with ``efficiency_basis`` = ``geometric`` (the default) both are
 :math:`Q_e/(V_g n)`, the flow ratio to the ISO 5598 geometric displacement of the pump file's
-gears; with ``derived`` both are :math:`\\eta_v = Q_e/(V_i n)` (ISO 4409), the measured one on
+gears; with ``derived`` both are :math:`\eta_v = Q_e/(V_i n)` (ISO 4409), the measured one on
 the test's own ISO 8426 derived displacement (column ``derived_displacement``) or as given
 (column ``volumetric_efficiency``), the predicted one on the model's. The rows run on the
 processes the caller gives (the CLI: every core), and a sensitivity study gives
-:math:`\\partial\\eta_v/\\partial c` for each clearance by central differences at the pump
+:math:`\partial\eta_v/\partial c` for each clearance by central differences at the pump
 file's nominal clearances, on the table's basis.
 
 Table columns (units in the headers, :mod:`gearpump.config.tables`): ``sample``,
@@ -46,7 +48,19 @@ SENSITIVITY_STEP = 2e-6
 
 
 def read_tests(path) -> dict:
-    """The table's numeric columns [SI], plus ``efficiency_basis``: one basis per row."""
+    """Read a test table: its numeric columns in SI, plus ``efficiency_basis``, one basis per row.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV table (units in the headers, :mod:`gearpump.config.tables`).
+
+    Returns
+    -------
+    dict
+        Column -> array in SI units (speed [rad/s], delta_p [Pa], temperature [K], flow
+        [m^3/s], clearances [m], ...), and ``efficiency_basis`` (``geometric`` | ``derived``).
+    """
     from gearpump.config.tables import read_text_column
 
     table = read_table(path, COLUMNS, OPTIONAL)
@@ -56,9 +70,31 @@ def read_tests(path) -> dict:
 
 
 def measured_efficiency(table, displacement: float, path="tests") -> np.ndarray:
-    """Measured efficiency of each row on its own basis [-]: the ``volumetric_efficiency``
-    column when given, else :math:`Q/(V n)` with :math:`V` the geometric ``displacement``
-    [m^3/rev] (basis ``geometric``) or the row's ``derived_displacement`` (``derived``)."""
+    """Return the measured volumetric efficiency of each row on its own basis (ISO 4409).
+
+    The ``volumetric_efficiency`` column when given, else :math:`Q/(V n)` with :math:`V` the
+    geometric ``displacement`` (basis ``geometric``) or the row's ``derived_displacement``
+    (``derived``).
+
+    Parameters
+    ----------
+    table : dict
+        The test table (:func:`read_tests`).
+    displacement : float
+        Geometric displacement [m^3/rev] of the pump file's gears (ISO 5598).
+    path : str or Path
+        The table's path, named in a refusal.
+
+    Returns
+    -------
+    ndarray
+        Measured efficiency [-] per row.
+
+    Raises
+    ------
+    InputError
+        A ``derived`` row without a ``volumetric_efficiency`` or ``derived_displacement`` column.
+    """
     from pathlib import Path
 
     n_rev = table["speed"] / (2 * math.pi)
@@ -75,8 +111,32 @@ def measured_efficiency(table, displacement: float, path="tests") -> np.ndarray:
 
 
 def pump_for(pump: PumpInput, radial, lateral, speed, delta_p, temperature) -> PumpInput:
-    """The pump file's pump with one sample's clearances and one operating point, checked by
-    the pump file's own rules (a negative clearance or speed in a table is refused)."""
+    """Return the pump file's pump with one sample's clearances and one operating point.
+
+    Checked by the pump file's own rules (a negative clearance or speed in a table is
+    refused).
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    radial : tuple of float
+        Radial tip clearances [m] of the two gears.
+    lateral : float
+        Lateral clearance [m].
+    speed : float
+        Driving-gear speed [rad/s].
+    delta_p : float
+        Outlet minus inlet pressure [Pa].
+    temperature : float
+        Oil temperature [K].
+
+    Returns
+    -------
+    PumpInput
+        The validated pump.
+    """
     return replace_si(pump, {
         "casing.radial_clearance": (float(radial[0]), float(radial[1])),
         "casing.lateral_clearance": float(lateral),
@@ -92,8 +152,30 @@ _COLUMN_OF_KEY = {"casing.radial_clearance[0]": "radial_clearance_1",
 
 
 def pumps_for_rows(pump: PumpInput, table: dict, path) -> list[PumpInput]:
-    """One validated pump per table row; a value that breaks a pump-file rule is refused
-    naming the table, the row and the column."""
+    """Return one validated pump per table row.
+
+    A value that breaks a pump-file rule is refused naming the table, the row and the column.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    table : dict
+        The test table (:func:`read_tests`).
+    path : str or Path
+        The table's path, named in a refusal.
+
+    Returns
+    -------
+    list of PumpInput
+        One pump per row.
+
+    Raises
+    ------
+    InputError
+        Field ``NAME: data row I, COLUMN``: a value that breaks a pump-file rule.
+    """
     from pathlib import Path
 
     pumps = []
@@ -124,10 +206,31 @@ def _eta(job):
 
 def predict(pumps, micromotion: bool = False, workers: int = 1, progress: bool = False,
             basis: str | None = "derived"):
-    """Predicted efficiency of each pump on ``basis`` (``derived``: eta_v = Q_e/(V_i n);
-    ``geometric``: Q_e/(V_g n); None: both, shape (N, 2) in that order), the rows spread over
-    ``workers`` processes (1: in turn, in this process; a single row gets the workers for its
-    table build instead); the workers die with this process (:mod:`gearpump.parallel`)."""
+    r"""Return the predicted volumetric efficiency of each pump on ``basis``.
+
+    The rows are spread over ``workers`` processes (1: in turn, in this process; a single row
+    gets the workers for its table build instead); the workers die with this process
+    (:mod:`gearpump.parallel`).
+
+    Parameters
+    ----------
+    pumps : list of PumpInput
+        The pumps, one per row.
+    micromotion : bool
+        Use the coupled micromotion model instead of the LP model with centred gears.
+    workers : int
+        Worker processes.
+    progress : bool
+        Show a progress bar.
+    basis : str or None
+        ``derived``: :math:`\eta_v = Q_e/(V_i n)` (ISO 4409); ``geometric``:
+        :math:`Q_e/(V_g n)`; None: both.
+
+    Returns
+    -------
+    ndarray
+        Efficiency [-] per pump, or (N, 2) [-] (derived, geometric) when ``basis`` is None.
+    """
     both = _predict_both(pumps, micromotion, workers, progress)
     if basis is None:
         return both
@@ -150,8 +253,31 @@ def _predict_both(pumps, micromotion, workers, progress):
 
 def run_validation(pump: PumpInput, path, micromotion: bool = False, progress: bool = False,
                    workers: int = 1):
-    """Predicted against measured eta_v for every row, error statistics and the sensitivity
-    of eta_v to each clearance; returns a :class:`~gearpump.results.validation.ValidationResult`."""
+    r"""Validate the LP model against a table of measured pumps (thesis §3.7-3.8).
+
+    Predicted against measured :math:`\eta_v` for every row, error statistics and the
+    sensitivity of :math:`\eta_v` to each clearance (central differences of
+    :data:`SENSITIVITY_STEP` at the nominal clearances).
+
+    Parameters
+    ----------
+    pump : PumpInput
+        A validated pump file (SI inside).
+
+    path : str or Path
+        The test table (:func:`read_tests`).
+    micromotion : bool
+        Use the coupled micromotion model.
+    progress : bool
+        Show a progress bar.
+    workers : int
+        Worker processes.
+
+    Returns
+    -------
+    ValidationResult
+        Per-row measured and predicted efficiency [-], statistics and sensitivities [1/m].
+    """
     from gearpump.results.validation import ValidationResult
 
     t = read_tests(path)
