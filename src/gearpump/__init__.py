@@ -32,7 +32,8 @@ from gearpump._version import __version__  # noqa: E402  (the one place: _versio
 _EXPORTS = {
     **dict.fromkeys(("load_pump", "check_pump", "run_geometry", "run_lp", "run_loads",
                      "run_micromotion", "run_modal", "run_dynamics", "run_bearing",
-                     "run_validation", "fit_drag", "load_result"), "gearpump.api"),
+                     "run_validation", "fit_drag", "load_result", "run_efficiency", "run_map"),
+                    "gearpump.api"),
     "PumpInput": "gearpump.config.schema",
     "InputError": "gearpump.errors",
     "ConvergenceError": "gearpump.errors",
@@ -47,6 +48,7 @@ _EXPORTS = {
     "BearingResult": "gearpump.results.bearing",
     "ValidationResult": "gearpump.results.validation",
     "DragFitResult": "gearpump.results.drag",
+    "EfficiencyMapResult": "gearpump.results.efficiency_map",
 }
 __all__ = [
     "__version__", "load_pump", "check_pump", "run_geometry", "run_lp", "run_loads",
@@ -54,6 +56,7 @@ __all__ = [
     "load_result", "PumpInput", "InputError", "ConvergenceError", "BudgetError",
     "GeometryResult", "KinematicsResult", "ModalResult", "SweepResult", "LPResult",
     "LoadsResult", "MicromotionResult", "BearingResult", "ValidationResult", "DragFitResult",
+    "run_efficiency", "run_map", "EfficiencyMapResult",
 ]
 
 if TYPE_CHECKING:
@@ -64,9 +67,11 @@ if TYPE_CHECKING:
         load_result,
         run_bearing,
         run_dynamics,
+        run_efficiency,
         run_geometry,
         run_loads,
         run_lp,
+        run_map,
         run_micromotion,
         run_modal,
         run_validation,
@@ -76,6 +81,7 @@ if TYPE_CHECKING:
     from gearpump.results.bearing import BearingResult
     from gearpump.results.drag import DragFitResult
     from gearpump.results.dynamics import ModalResult, SweepResult
+    from gearpump.results.efficiency_map import EfficiencyMapResult
     from gearpump.results.geometry import GeometryResult
     from gearpump.results.kinematics import KinematicsResult
     from gearpump.results.loads import LoadsResult

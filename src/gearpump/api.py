@@ -32,6 +32,7 @@ if TYPE_CHECKING:
     from gearpump.results.bearing import BearingResult
     from gearpump.results.drag import DragFitResult
     from gearpump.results.dynamics import ModalResult, SweepResult
+    from gearpump.results.efficiency_map import EfficiencyMapResult
     from gearpump.results.geometry import GeometryResult
     from gearpump.results.loads import LoadsResult
     from gearpump.results.lp import LPResult
@@ -47,6 +48,9 @@ MAX_PRESSURES = 200
 MAX_POINTS = 20000
 MAX_SPEED_RPM = 30000.0
 MAX_OUTLET_PRESSURE = 2000e5    # [Pa]
+#: most LP points of one efficiency map, and viscosities on its third axis [-]
+MAX_MAP_POINTS = 2000
+MAX_VISCOSITIES = 20
 
 #: plausible ranges of the journal-bearing inputs, SI (low, high, as shown in the message)
 BEARING_BOUNDS = {"diameter": (1e-3, 2.0, "[1 mm, 2 m]"),
@@ -147,9 +151,80 @@ def run_lp(pump: PumpInput, use_cache: bool = True, progress: bool = False,
     ConvergenceError
         When no finite periodic state is found.
     """
+    from gearpump.studies.efficiency import add_efficiency
     from gearpump.studies.lp import run_lp as run
 
-    return run(pump, progress=progress, use_cache=use_cache, workers=workers)
+    return add_efficiency(run(pump, progress=progress, use_cache=use_cache, workers=workers))
+
+
+def run_efficiency(lp: LPResult) -> dict:
+    """Compute the shaft torque, its budget and the efficiencies of an LP result.
+
+    :func:`run_lp` already adds them to its result's summary; this returns them alone.
+
+    Parameters
+    ----------
+    lp : LPResult
+        A result of :func:`run_lp` in this session (it keeps its LP solution).
+
+    Returns
+    -------
+    dict
+        ``shaft_torque_nm`` [N m], ``hydromechanical_efficiency`` [-] (ISO 4409, the
+        displacement the LP summary reports), ``overall_efficiency`` [-] (η_v η_hm) and
+        ``torque_budget_nm`` (pressure, tip_shear, face_shear, bearings, mesh_friction, drag
+        [N m], at the driving shaft), with the bearing eccentricity ratios [-].
+    """
+    from gearpump.studies.efficiency import efficiency
+
+    if getattr(lp, "solution", None) is None or getattr(lp, "pump", None) is None:
+        raise InputError("lp", type(lp).__name__, "holds no LP solution (a loaded result?); "
+                         "pass the result of gearpump.run_lp(pump)")
+    return efficiency(lp)
+
+
+def run_map(pump: PumpInput, speeds_rpm: Sequence[float],
+            outlet_pressures_pa: Sequence[float], viscosities: Sequence[float] | None = None,
+            workers: int = 1, progress: bool = False) -> EfficiencyMapResult:
+    """Run the LP model and the shaft torque over speeds x outlet pressures: an efficiency map.
+
+    Parameters
+    ----------
+    pump : PumpInput
+        The validated pump.
+    speeds_rpm : sequence of float
+        Driving speeds [rpm].
+    outlet_pressures_pa : sequence of float
+        Absolute outlet pressures [Pa], each above the inlet pressure.
+    viscosities : sequence of float, optional
+        Dynamic viscosities [Pa s] of a constant-property oil, a third axis of the map.
+    workers : int
+        Processes for the points (1: in turn, in this process; the CLI uses every core).
+    progress : bool
+        Show a progress bar on stderr.
+
+    Returns
+    -------
+    EfficiencyMapResult
+        η_v, η_hm, η_t [-] and the shaft torque [N m] with its budget on (speed, outlet
+        pressure[, viscosity]).
+    """
+    from gearpump.studies.efficiency import run_map as run
+
+    speeds = _checked_speeds(speeds_rpm, "speeds_rpm")
+    pressures = _checked_pressures(outlet_pressures_pa, pump.operating.inlet_pressure)
+    visc = None
+    if viscosities is not None:
+        visc = np.atleast_1d(np.asarray(viscosities, dtype=float))
+        if (visc.ndim != 1 or visc.size == 0 or visc.size > MAX_VISCOSITIES
+                or not np.all(np.isfinite(visc)) or np.any(visc < 1e-4) or np.any(visc > 100.0)):
+            raise InputError("viscosities", _shown(viscosities), f"needs 1 to {MAX_VISCOSITIES} "
+                             "dynamic viscosities in [1e-4, 100] Pa s")
+    points = speeds.size * pressures.size * (1 if visc is None else visc.size)
+    if points > MAX_MAP_POINTS:
+        raise InputError("speeds_rpm", f"{speeds.size} speeds", f"with {pressures.size} pressures"
+                         f" makes {points} LP points; at most {MAX_MAP_POINTS}")
+    return run(pump, speeds, pressures, visc, workers=workers, progress=progress)
 
 
 def run_loads(lp: LPResult, method: str = "CM") -> LoadsResult:
@@ -466,6 +541,7 @@ def result_classes() -> dict:
     from gearpump.results.bearing import BearingResult
     from gearpump.results.drag import DragFitResult
     from gearpump.results.dynamics import ModalResult, SweepResult
+    from gearpump.results.efficiency_map import EfficiencyMapResult
     from gearpump.results.geometry import GeometryResult
     from gearpump.results.kinematics import KinematicsResult
     from gearpump.results.loads import LoadsResult
@@ -475,4 +551,4 @@ def result_classes() -> dict:
 
     return {cls.__name__: cls for cls in (
         GeometryResult, KinematicsResult, ModalResult, SweepResult, LPResult, LoadsResult,
-        MicromotionResult, BearingResult, ValidationResult, DragFitResult)}
+        MicromotionResult, BearingResult, ValidationResult, DragFitResult, EfficiencyMapResult)}

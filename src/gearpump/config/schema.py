@@ -29,6 +29,7 @@ from pydantic import (
 from gearpump.config.diagnostics import field_hint as _field_hint_in
 from gearpump.config.diagnostics import first_input_error
 from gearpump.config.dynamics_schema import DynamicsInput
+from gearpump.config.losses_schema import LossesInput
 from gearpump.config.lp_schema import BearingsInput, LPInput
 from gearpump.config.validators import (  # noqa: F401  (old names stay importable here)
     RuleViolation,
@@ -388,6 +389,8 @@ class PumpInput(_Section):
     lp: LPInput = Field(default_factory=LPInput, description="Chapter 3 lumped-parameter model.")
     bearings: BearingsInput | None = Field(
         None, description="Journal bearings (needed for the gear micromotion).")
+    losses: LossesInput = Field(default_factory=LossesInput,
+                                description="Optional shaft-torque terms (mesh friction, drag).")
     source: str = Field("<dict>", description='Pump-file path, or "<dict>".')
 
     def replace(self, updates: "dict[str, object]") -> "PumpInput":

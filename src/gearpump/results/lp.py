@@ -137,6 +137,16 @@ class LPResult(DatasetResult):
         budget = {k[len("budget_"):]: int(a[k]) for k in a if k.startswith("budget_")}
         if budget:
             out["budget"] = budget
+        if "shaft_torque_nm" in a:      # gearpump.studies.efficiency.add_efficiency
+            from gearpump.loads.torque import BUDGET_KEYS
+
+            for key in ("shaft_torque_nm", "hydromechanical_efficiency", "overall_efficiency",
+                        "mesh_loss_factor"):
+                out[key] = float(a[key])
+            out["torque_budget_nm"] = {k: float(a[f"torque_{k}_nm"]) for k in BUDGET_KEYS}
+            out["bearing_eccentricity_ratio"] = [float(v) for v in
+                                                 np.atleast_1d(a["bearing_eccentricity_ratio"])]
+            out["bearing_film_at_limit"] = bool(a["bearing_film_at_limit"])
         if a.get("micromotion"):
             for key in ("eccentricity_ratio", "min_film_thickness_m", "min_tip_clearance_m"):
                 out[key] = [float(v) for v in np.atleast_1d(a[key])]

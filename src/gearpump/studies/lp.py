@@ -232,13 +232,17 @@ def accept_solution(sol: LPSolution, pump: PumpInput, pressure_match: float | No
     solver.accept_solution(sol, solver_settings(pump), pressure_match)
 
 
-def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True, workers: int = 1):
+def run_lp(pump: PumpInput, progress: bool = False, use_cache: bool = True, workers: int = 1,
+           initial: np.ndarray | None = None):
     """The LP model at the pump file's operating point, as an
-    :class:`~gearpump.results.lp.LPResult`. Refuses to return a result that is not finite."""
+    :class:`~gearpump.results.lp.LPResult`. Refuses to return a result that is not finite.
+
+    ``initial``: frame-0 state pressures [Pa] to start from (a neighbouring operating point's
+    ``result.solution.pressures[0]``, as an efficiency map passes along its speeds)."""
     from gearpump.results.lp import LPResult
 
     t0 = time.perf_counter()
-    sol = solve_lp(pump, progress=progress, use_cache=use_cache, workers=workers)
+    sol = solve_lp(pump, progress=progress, use_cache=use_cache, workers=workers, initial=initial)
     result = LPResult.from_solution(sol, pump)
     result.dataset.attrs["wall_time_s"] = time.perf_counter() - t0
     for name, value in lp_budget(pump, sol.tables.n_steps).items():
