@@ -146,14 +146,15 @@ def shaft_torque(drive_torque, driven_torque, teeth, mesh_loss=0.0):
     return drive_torque + driven_torque * (z1 / z2) * (1.0 + mesh_loss)
 
 
-def drag_torque(a1, a2, a3, speed, base_radius):
-    """Chapter 2 empirical drag torque [N m] of one gear (thesis Eqn 15-16):
-    :math:`T_d = c\\,r_b^2\\,\\omega`, :math:`c = a_1 \\omega_1^{-a_2} + a_3` [N s/m], the
-    coefficient at the driving-gear speed ``speed[0]``, applied at the gear's own speed."""
+def drag_torque(a1, a2, a3, driving_speed, gear_speed, base_radius):
+    """Chapter 2 empirical drag torque [N m] of one gear (thesis Eqns 15-16):
+    :math:`T_d = c\\,r_b^2\\,\\omega_g`, :math:`c = a_1 \\omega_1^{-a_2} + a_3` [N s/m], the
+    coefficient at the driving-gear speed ``driving_speed`` [rad/s] (the fit's convention),
+    applied at the gear's own speed ``gear_speed`` [rad/s]; ``base_radius`` [m]."""
     from gearpump.loads.drag import drag_law
 
-    c = float(drag_law(speed[0], a1, a2, a3))
-    return c * base_radius ** 2 * speed[1]
+    c = float(drag_law(driving_speed, a1, a2, a3))
+    return c * base_radius ** 2 * gear_speed
 
 
 def hydromechanical_efficiency(displacement, pressure_difference, torque):
@@ -252,7 +253,7 @@ def torque_budget(sol, pair, inputs: TorqueInputs, loads: dict | None = None) ->
             per["bearings"][g] = 2 * journal_friction_torque(mu, omega[g], 0.5 * d, length, c, eps, ft)
     if inputs.drag is not None:
         for g in (0, 1):
-            per["drag"][g] = drag_torque(*inputs.drag, omega, pair.base_radius[g])
+            per["drag"][g] = drag_torque(*inputs.drag, omega[0], omega[g], pair.base_radius[g])
     poc = pair.path_of_contact
     h_v = mesh_loss_factor(pair.teeth, (poc["s_D"] - poc["s_P"]) / pair.base_pitch,
                            (poc["s_P"] - poc["s_A"]) / pair.base_pitch)
