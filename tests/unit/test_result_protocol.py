@@ -51,6 +51,8 @@ def results(cache):
                                         viscosity=0.018, speed_rpm=3020, load=2000.0),
         "ValidationResult": _validation(pump),
         "DragFitResult": gp.fit_drag(pump, DRAG_TESTS),
+        "EfficiencyMapResult": gp.run_map(pump, speeds_rpm=[1500.0, 3000.0],
+                                          outlet_pressures_pa=[11e5, 29e5]),
     }
     return out
 
