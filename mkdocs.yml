@@ -66,6 +66,7 @@ nav:
       - Lumped-parameter fluid model: lp-model.md
       - Journal bearings: bearings.md
       - Pressure loads: loads.md
+      - Shaft torque and efficiency maps: torque.md
       - Micromotion and validation: micromotion.md
       - Nomenclature: nomenclature.md
   - Engineering:

@@ -85,6 +85,44 @@ def _lp_section(out: Path, overrides) -> list[str]:
     return lines + [f"- file: `{Path(p).name}`" for p in files] + [""]
 
 
+DEMO_MAP_PUMP = "industrial_8cc.toml"
+#: the demo map: the grid of Frosina et al. 2017's torque campaign (REAL-PUMPS.md), gauge
+DEMO_MAP_SPEEDS_RPM = (1000.0, 1500.0, 2500.0)
+DEMO_MAP_PRESSURES_BAR = (50.0, 150.0, 250.0)
+
+
+def _map_section(out: Path, overrides) -> list[str]:
+    """Efficiency map of the industrial 8 cm^3/rev example at 0.5 deg on a 3 x 3 grid."""
+    import numpy as np
+
+    from gearpump.api import load_pump, run_map
+
+    pump = load_pump(example_path(DEMO_MAP_PUMP),
+                     overrides=['kinematics.angular_step="0.5 deg"', *overrides])
+    outlet = pump.operating.inlet_pressure + 1e5 * np.array(DEMO_MAP_PRESSURES_BAR)
+    result = run_map(pump, DEMO_MAP_SPEEDS_RPM, outlet, workers=all_cores(),
+                     progress=show_progress())
+    files = [result.save(out / "industrial_map.nc")]
+    files += result.plot_files(out / "industrial_map.png")
+    s = result.summary()
+    print(f"{pump.pump.name}: efficiency map of {len(s['speeds_rpm']) * len(outlet)} points in "
+          f"{s['wall_time_s']:.1f} s")
+    lines = [f"## Efficiency map: {pump.pump.name}", "",
+             f"- LP model at {np.degrees(pump.kinematics.angular_step):g} deg, "
+             f"{len(s['speeds_rpm'])} speeds x {len(outlet)} pressures in {s['wall_time_s']:.1f} s",
+             "", "| speed [rpm] | dp [bar] | eta_v | eta_hm | eta_t | shaft torque [N m] |",
+             "|---|---|---|---|---|---|"]
+    for i, n in enumerate(s["speeds_rpm"]):
+        for j, dp in enumerate(DEMO_MAP_PRESSURES_BAR):
+            lines.append(f"| {n:.0f} | {dp:.0f} | {s['volumetric_efficiency'][i][j]:.4f} | "
+                         f"{s['hydromechanical_efficiency'][i][j]:.4f} | "
+                         f"{s['overall_efficiency'][i][j]:.4f} | {s['shaft_torque_nm'][i][j]:.2f} |")
+    lines += ["", "Measured on a 44 cm³/rev pump at the same points (Frosina et al. 2017, "
+              "REAL-PUMPS.md): η_hm 0.92-0.97 at 1000 rpm, 0.88-0.97 at 1500, 0.86-0.94 at 2500.",
+              ""]
+    return lines + [f"- file: `{Path(p).name}`" for p in files] + [""]
+
+
 def register(subparsers):
     p = subparsers.add_parser("demo", help="run the example pumps and write a report folder")
     p.add_argument("--out", default="gearpump-report", metavar="DIR",
@@ -128,6 +166,7 @@ def run(args) -> int:
         print(f"{pump.pump.name}: displacement {d['displacement_m3_per_rev'] * 1e6:.4f} cm^3/rev")
     lines += _dynamics_section(out, args.overrides)
     lines += _lp_section(out, args.overrides)
+    lines += _map_section(out, args.overrides)
     write_text_atomic(out / "report.md", "\n".join(lines) + "\n")
     print(f"report written to {out.resolve()}")
     return 0
