@@ -207,7 +207,7 @@ def run_map(pump: PumpInput, speeds_rpm: Sequence[float],
     -------
     EfficiencyMapResult
         η_v, η_hm, η_t [-] and the shaft torque [N m] with its budget on (speed, outlet
-        pressure[, viscosity]).
+        pressure, and viscosity when given).
     """
     from gearpump.studies.efficiency import run_map as run
 

@@ -229,10 +229,29 @@ def _power_terms(lp):
         # face: int mu (w r)^2 / h dA over both faces, by the grid-checked polygon moment
         couette += 2 * ti.viscosity * w[g] ** 2 * tq.face_polar_moment(
             pair, g, ti.face_inner_radius[g]) / ti.lateral_clearance
+    # bushings: the bearing model's own solution (gp.run_bearing) under half the mean load
+    # of each gear (pressure + mesh force of the CM loads), its friction power
+    from gearpump.lp.loads import gear_loads
+
+    loads = gear_loads(sol, pair, "CM")
+    force = loads["force"].mean(axis=0) + loads["mesh_force"].mean(axis=0)
+    brg = pump.bearings
+    bearings = 0.0
+    for g in (0, 1):
+        load = 0.5 * float(np.hypot(*force[g]))
+        b = gp.run_bearing(diameter=brg.diameter, length=brg.length,
+                           radial_clearance=brg.radial_clearance, viscosity=ti.viscosity,
+                           speed_rpm=w[g] * 60 / (2 * np.pi), load=load).summary()
+        eps, phi = b["eccentricity_ratio"], math.radians(b["attitude_angle_deg"])
+        r = brg.diameter / 2
+        one = (2 * np.pi * ti.viscosity * w[g] * r ** 3 * brg.length
+               / (brg.radial_clearance * math.sqrt(1 - eps ** 2))
+               + 0.5 * eps * brg.radial_clearance * load * math.sin(phi))
+        bearings += 2 * one * w[g]
     s = lp.summary()
     hydraulic = s["mean_outlet_flow_m3_s"] * (sol.outlet_pressure - sol.inlet_pressure)
     return {"hydraulic": hydraulic, "throttling": float(d_or[:, ~outside].sum(axis=1).mean()),
-            "poiseuille": poiseuille, "couette": couette, "omega": w}
+            "poiseuille": poiseuille, "couette": couette, "bearings": bearings, "omega": w}
 
 
 #: the LP network's own energy residual (docs/torque.md, "Energy closure"): 2.7e-3 of the
@@ -240,26 +259,28 @@ def _power_terms(lp):
 ENERGY_CLOSURE = 5e-3
 
 
-def test_energy_closes(table6):
-    """Shaft power = hydraulic power out + every dissipation."""
-    pump, lp = table6
+def _closure(lp) -> float:
+    """(shaft power - hydraulic power - dissipation) / shaft power of an LP result."""
     terms = _power_terms(lp)
     per = gp.run_efficiency(lp)
-    s = lp.summary()
-    from gearpump.loads.torque import torque_budget
-    from gearpump.studies.efficiency import torque_inputs
-    from gearpump.studies.geometry import gear_pair_from_input
+    shaft = per["shaft_torque_nm"] * terms["omega"][0]
+    assert lp.summary()["shaft_torque_nm"] == per["shaft_torque_nm"]
+    assert terms["bearings"] > 0 and terms["couette"] > 0
+    dissipated = terms["throttling"] + terms["poiseuille"] + terms["couette"] + terms["bearings"]
+    return (shaft - (terms["hydraulic"] + dissipated)) / shaft
 
-    pair = gear_pair_from_input(pump.gears)
-    out = torque_budget(lp.solution, pair, torque_inputs(pump, lp.solution, pair))
-    w = terms["omega"]
-    bearings = out["per_gear"]["bearings"][0] * w[0] + out["per_gear"]["bearings"][1] * w[1]
-    shaft = per["shaft_torque_nm"] * w[0]
-    assert s["shaft_torque_nm"] == per["shaft_torque_nm"]
-    dissipated = terms["throttling"] + terms["poiseuille"] + terms["couette"] + bearings
-    residual = shaft - (terms["hydraulic"] + dissipated)
-    assert abs(residual) <= ENERGY_CLOSURE * shaft
-    assert bearings > 0 and terms["couette"] > 0
+
+def test_energy_closes(table6):
+    """Shaft power = hydraulic power out + every dissipation."""
+    _, lp = table6
+    assert abs(_closure(lp)) <= ENERGY_CLOSURE
+
+
+def test_energy_closes_with_unequal_gears(cache):
+    """z = 12/14: the driven gear's torques reach the shaft through the gear ratio."""
+    pump = gp.load_pump(INDUSTRIAL, ['kinematics.angular_step="1 deg"', "gears.teeth=[12, 14]",
+                                     'operating.outlet_pressure="51.01325 bar"'])
+    assert abs(_closure(gp.run_lp(pump))) <= ENERGY_CLOSURE
 
 
 def test_budget_sums_and_efficiencies(table6):

@@ -29,7 +29,8 @@ _VARIABLES = {
 
 
 class EfficiencyMapResult(DatasetResult):
-    """Variables on (speed [rpm], outlet_pressure [Pa, absolute][, viscosity [Pa s]])."""
+    """Variables on (speed in rpm, outlet_pressure in Pa absolute, and viscosity in Pa s for a
+    3-D map)."""
 
     @classmethod
     def build(cls, pump, speeds_rpm, outlet_pressures, viscosities, points, wall_time):
