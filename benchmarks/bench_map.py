@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import time
 from pathlib import Path
@@ -43,6 +44,13 @@ def serial_loop(pump, speeds, pressures) -> np.ndarray:
     return np.array(out).reshape(len(speeds), len(pressures), 3)
 
 
+def _cpu() -> float:
+    """CPU seconds of this process and of its finished child processes (the map's workers)."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=1)
@@ -57,11 +65,12 @@ def main() -> None:
     gp.run_lp(pump, workers=args.workers)                 # tables into the cache, untimed
     print(f"tables and first point (untimed): {time.perf_counter() - t:.1f} s; "
           f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
-    times, result = [], None
+    times, cpu, result = [], [], None
     for _ in range(args.repeats):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), _cpu()
         result = gp.run_map(pump, SPEEDS, pressures, workers=args.workers)
         times.append(time.perf_counter() - t)
+        cpu.append(_cpu() - c)
     s = result.summary()
     grid = np.stack([np.array(s["volumetric_efficiency"]), np.array(s["hydromechanical_efficiency"]),
                      np.array(s["shaft_torque_nm"])], axis=-1)
@@ -69,15 +78,19 @@ def main() -> None:
     print(f"map 8 x 6 at {args.step} on {args.workers} processes: median {t_map:.1f} s "
           f"(runs {', '.join(f'{v:.1f}' for v in times)}; target 60 s); "
           f"load average {os.getloadavg()[0]:.2f}")
+    print(f"  CPU time of the map (this process + its workers): {statistics.median(cpu):.1f} s, "
+          f"so {statistics.median(cpu) / args.workers:.1f} s of wall time on {args.workers} idle cores")
     print("eta_hm at 1500 rpm-ish row:", np.round(grid[2, :, 1], 4).tolist())
     if args.no_serial:
         return
-    t = time.perf_counter()
+    t, c = time.perf_counter(), _cpu()
     ref = serial_loop(pump, SPEEDS, pressures)
-    t_ref = time.perf_counter() - t
+    t_ref, c_ref = time.perf_counter() - t, _cpu() - c
     err = float(np.max(np.abs(grid - ref) / np.abs(ref)))
     print(f"serial loop of run_lp: {t_ref:.1f} s; ratio {t_ref / t_map:.2f}; "
           f"largest relative difference {err:.1e}; load average {os.getloadavg()[0]:.2f}")
+    print(f"  CPU time of the serial loop: {c_ref:.1f} s (ratio of CPU times "
+          f"{c_ref / statistics.median(cpu):.2f})")
     assert err < 5e-4, err
 
 
