@@ -281,7 +281,14 @@ def test_energy_closes_with_unequal_gears(cache):
     inverted moves the balance by 15 %; the network's own residual here is 4.6e-3)."""
     pump = gp.load_pump(INDUSTRIAL, ['kinematics.angular_step="1 deg"', "gears.teeth=[12, 14]",
                                      'operating.outlet_pressure="51.01325 bar"'])
-    assert abs(_closure(gp.run_lp(pump))) <= 2 * ENERGY_CLOSURE
+    lp = gp.run_lp(pump)
+    assert abs(_closure(lp)) <= 2 * ENERGY_CLOSURE
+    s = lp.summary()
+    assert sum(s["torque_budget_nm"].values()) == pytest.approx(s["shaft_torque_nm"], rel=1e-12)
+    lp.pump = pump.replace({"losses.mesh_friction_coefficient": 0.05})
+    e = gp.run_efficiency(lp)
+    assert e["torque_budget_nm"]["mesh_friction"] > 0
+    assert sum(e["torque_budget_nm"].values()) == pytest.approx(e["shaft_torque_nm"], rel=1e-12)
 
 
 def test_budget_sums_and_efficiencies(table6):
