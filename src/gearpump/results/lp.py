@@ -219,6 +219,9 @@ def run_summary_lines(result: LPResult) -> list[str]:
         f"  periodic state            {'reached' if a['converged'] else 'NOT reached'} after "
         f"{a['cycles']} mesh cycles (change {a['periodic_change']:.1e})",
         f"  mass balance error        {a['mass_balance_error']:.1e}",
+        *([f"  shaft torque              {a['shaft_torque_nm']:.4g} N m (eta_hm "
+           f"{a['hydromechanical_efficiency']:.4f}, eta_t {a['overall_efficiency']:.4f})"]
+          if "shaft_torque_nm" in a else []),
         f"  wall time                 {a['wall_time_s']:.2f} s",
     ]
 
