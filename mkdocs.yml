@@ -73,6 +73,7 @@ nav:
       - Volumetric efficiency and loss budget: efficiency.md
       - Journal bearings: bearings.md
       - Pressure loads: loads.md
+      - Shaft torque and efficiency maps: torque.md
       - Micromotion and validation: micromotion.md
       - Nomenclature: nomenclature.md
   - Engineering:

@@ -37,7 +37,7 @@ class LoadsResult(DatasetResult):
         ----------
         loads : dict
             Arrays ``force`` [N], ``torque`` [N m], axial forces [N] and tilting torques [N m]
-            over the mesh cycle (:mod:`gearpump.lp.loads`).
+            over the mesh cycle (:mod:`gearpump.loads.pressure_methods`).
         sol : object
             The periodic LP solution (its tables give the angle grid [rad] and the pressures [Pa]).
         pair : GearPair
