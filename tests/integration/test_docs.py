@@ -135,9 +135,11 @@ def test_lp_point_loads_and_micromotion(tutorial):
     assert 0.9 < ns["eta_v"] < 1.0
     assert point["mean_outlet_flow_m3_s"] < ns["theoretical_flow"]
     # mirror symmetry of the pair: the x forces (along the centre line) oppose each other, the
-    # y forces (towards the inlet) share their sign
+    # y forces (towards the inlet) share their sign. The symmetry is not exact: the contact
+    # runs on the drive flanks, so the mesh CVs and the trapped volume differ between the two
+    # gears (4 % with the regularised mesh orifice, 6 % with the gap-orifice law of issue 11)
     fx, fy = ns["mean_force_n"][:, 0], ns["mean_force_n"][:, 1]
-    assert fx[0] * fx[1] < 0 and abs(fx[0] + fx[1]) < 0.05 * abs(fx[0])
+    assert fx[0] * fx[1] < 0 and abs(fx[0] + fx[1]) < 0.10 * abs(fx[0])
     assert fy[0] * fy[1] > 0
     # the pressure acts over less than the projected width 2 r_a, over more than a third of it
     assert np.all((ns["normalised_force"] > 0.3) & (ns["normalised_force"] < 1.0))

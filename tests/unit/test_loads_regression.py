@@ -7,7 +7,17 @@ This is a regression check only, not a physics test: the stored values
 of the loads is tested against independent computations in ``test_lp_loads.py``,
 ``test_survivors_loads.py`` and ``test_helical_axial.py``. Each array is reduced to its sum,
 a sum with fixed oscillating weights (so that a permutation of frames or gears changes it)
-and its largest magnitude."""
+and its largest magnitude.
+
+First validation: the stored values were written by the code before the move (commit
+ac359d5), and the moved code reproduced them bit for bit. The values depend on the LP
+pressures too, so a change of the LP physics (issue 11: the drain paths, the gap-orifice law)
+changes them while the loads code does not change: then, and only then, regenerate with
+
+    PYTHONPATH=src python tests/unit/test_loads_regression.py --regenerate
+
+and say in the commit which LP change moved them. It is kept because it is the only test that
+catches a loads method ignoring the helical slice shifts (mutation round of issue 10)."""
 
 import json
 from pathlib import Path
@@ -62,3 +72,29 @@ def test_run_loads_summary_equals_the_values_before_the_move(case, method):
         before = np.asarray(before, dtype=float)
         np.testing.assert_allclose(np.asarray(summary[key], dtype=float), before, rtol=REL,
                                    atol=REL * np.abs(before).max(), err_msg=key)
+
+
+def _regenerate() -> None:
+    """Write the stored values from the current code (see the module docstring)."""
+    out = {}
+    for name in sorted(CASES):
+        sets, eta = CASES[name]
+        pump = load_pump_file("examples/ch3_table6.toml", sets)
+        lp = gp.run_lp(pump)
+        pair = gear_pair_from_input(pump.gears)
+        for method in ("CM", "PM1", "PM2"):
+            new = gear_loads(lp.solution, pair, method, eta)
+            out[f"{name}/{method}"] = {k: _digest(v) for k, v in new.items() if k != "method"}
+            summary = gp.run_loads(lp, method=method).summary()
+            out[f"{name}/{method}/summary"] = {
+                k: np.asarray(summary[k], dtype=float).tolist()
+                for k in STORED[f"{name}/{method}/summary"]}
+    path = Path(__file__).parent / "data" / "loads_regression.json"
+    path.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n")
+
+
+if __name__ == "__main__":
+    import sys
+
+    if sys.argv[1:] == ["--regenerate"]:
+        _regenerate()
