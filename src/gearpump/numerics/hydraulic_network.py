@@ -18,7 +18,33 @@ from numba import njit
 
 @njit(cache=True)
 def add_entry(row, col, val, node_block, node_local, n_states, jb, cb, db, ee):
-    """Add val to J[row, col] in the block-arrow storage (boundary columns are dropped)."""
+    """Add one value to the Jacobian entry ``J[row, col]`` in the block-arrow storage.
+
+    Columns of boundary nodes (``col >= n_states``, fixed pressures) are dropped. Pure
+    storage: the entry goes to ``jb`` (row and column in one block), ``cb`` (block row,
+    border column), ``db`` (border row, block column) or ``ee`` (border row and column).
+
+    Parameters
+    ----------
+    row, col : int
+        Global node indices of the entry [-].
+    val : float
+        The value added [units of J].
+    node_block : ndarray
+        Block of every node (n_states,) [-], -1 for a border node.
+    node_local : ndarray
+        Index of every node (n_states,) [-] in its block, or in the border.
+    n_states : int
+        Number of unknown nodes; higher indices are boundary nodes.
+    jb : ndarray
+        Diagonal blocks (nb, m, m) [units of J], added to in place.
+    cb : ndarray
+        Block-to-border columns (nb, m, nbord) [units of J], added to in place.
+    db : ndarray
+        Border-to-block rows (nb, nbord, m) [units of J], added to in place.
+    ee : ndarray
+        Border-border corner (nbord, nbord) [units of J], added to in place.
+    """
     if col >= n_states:
         return
     br = node_block[row]
@@ -35,8 +61,28 @@ def add_entry(row, col, val, node_block, node_local, n_states, jb, cb, db, ee):
 
 @njit(cache=True)
 def add_branch(a, b, dma, dmb, node_block, node_local, n_states, jb, cb, db, ee):
-    """Jacobian of a branch carrying mdot from a to b (residual R = storage - inflow/omega):
-    row a gets +d(mdot)/dP, row b gets -d(mdot)/dP; ``dma``, ``dmb`` already / omega."""
+    r"""Add the Jacobian of one branch carrying a mass flow from node ``a`` to node ``b``.
+
+    With the residual of each node :math:`R = \text{storage} - \text{inflow}/\omega`, the
+    branch flow :math:`\dot m(P_a, P_b)` leaves ``a`` and enters ``b``: row ``a`` gets
+    :math:`+\partial\dot m/\partial P` and row ``b`` gets :math:`-\partial\dot m/\partial P`
+    in the columns ``a`` and ``b`` (rows and columns of boundary nodes are dropped). No
+    physics: the caller gives the derivatives.
+
+    Parameters
+    ----------
+    a, b : int
+        Global indices of the upstream and downstream nodes [-].
+    dma, dmb : float
+        :math:`\partial\dot m/\partial P_a` and :math:`\partial\dot m/\partial P_b`,
+        already divided by :math:`\omega` [units of J].
+    node_block, node_local : ndarray
+        The layout of :func:`add_entry` [-].
+    n_states : int
+        Number of unknown nodes; higher indices are boundary nodes.
+    jb, cb, db, ee : ndarray
+        The block-arrow storage of :func:`add_entry` [units of J], added to in place.
+    """
     if a < n_states:
         add_entry(a, a, dma, node_block, node_local, n_states, jb, cb, db, ee)
         add_entry(a, b, dmb, node_block, node_local, n_states, jb, cb, db, ee)
@@ -47,7 +93,8 @@ def add_branch(a, b, dma, dmb, node_block, node_local, n_states, jb, cb, db, ee)
 
 @njit(cache=True)
 def _lu_solve_inplace(a, rhs, lower, upper):
-    """Solve a x = rhs (several columns) by Gaussian elimination with partial pivoting;
+    """Solve a x = rhs (several columns) by Gaussian elimination with partial pivoting.
+
     ``a`` and ``rhs`` are overwritten, the solution is left in ``rhs``.
 
     ``a`` is banded: ``a[i, j] = 0`` for ``i - j > lower`` or ``j - i > upper`` (pass
@@ -96,8 +143,20 @@ def _lu_solve_inplace(a, rhs, lower, upper):
 
 @njit(cache=True)
 def clear_blocks(jb, block_size, block_band):
-    """Zero what the assembly and the in-place banded factorisation of the blocks touch:
-    the diagonals from ``-band`` to ``+2 band`` (pivoting widens U to twice the band)."""
+    """Zero what the assembly and the in-place banded factorisation of the blocks touch.
+
+    The diagonals from ``-band`` to ``+2 band`` of each block: partial pivoting widens U to
+    twice the band (Golub & Van Loan, *Matrix Computations*, §4.3.5).
+
+    Parameters
+    ----------
+    jb : ndarray
+        Diagonal blocks (nb, m, m) [units of J], zeroed in place on those diagonals.
+    block_size : ndarray
+        Nodes in each block (nb,) [-].
+    block_band : ndarray
+        Half-bandwidth of each block (nb,) [-] (``size - 1``: dense).
+    """
     for blk in range(jb.shape[0]):
         m = block_size[blk]
         band = min(block_band[blk], m - 1)
@@ -109,8 +168,43 @@ def clear_blocks(jb, block_size, block_band):
 @njit(cache=True)
 def solve_block_arrow(jb, cb, db, ee, r, block_nodes, block_size, block_band, border_nodes,
                        dx):
-    """Solve J dx = r for the block-arrow J (Schur complement on the border); block ``blk``
-    is banded with half-bandwidth ``block_band[blk]`` in its local order."""
+    r"""Solve :math:`J\,dx = r` for the block-arrow Jacobian by the Schur complement.
+
+    With the blocks :math:`A_b` (``jb``), their border columns :math:`C_b` (``cb``), border
+    rows :math:`D_b` (``db``) and corner :math:`E` (``ee``), each block is factorised once
+    (banded Gaussian elimination with partial pivoting, half-bandwidth ``block_band[blk]``
+    in its local order) and
+
+    .. math::
+        \Bigl(E - \sum_b D_b A_b^{-1} C_b\Bigr) x_E = r_E - \sum_b D_b A_b^{-1} r_b,
+        \qquad x_b = A_b^{-1}(r_b - C_b x_E)
+
+    (Golub & Van Loan, *Matrix Computations*, §4.3.5 and the Schur complement of a bordered
+    system). The blocks ``jb`` are overwritten by their factors.
+
+    Parameters
+    ----------
+    jb : ndarray
+        Diagonal blocks (nb, m, m) [units of J]; factorised in place.
+    cb : ndarray
+        Block-to-border columns (nb, m, nbord) [units of J].
+    db : ndarray
+        Border-to-block rows (nb, nbord, m) [units of J].
+    ee : ndarray
+        Border corner (nbord, nbord) [units of J].
+    r : ndarray
+        Right-hand side (n_states,) [units of r].
+    block_nodes : ndarray
+        Global node of each block's local index (nb, m) [-].
+    block_size : ndarray
+        Nodes in each block (nb,) [-].
+    block_band : ndarray
+        Half-bandwidth of each block (nb,) [-].
+    border_nodes : ndarray
+        Global index of each border node (nbord,) [-].
+    dx : ndarray
+        Solution (n_states,) [units of r / units of J], written in place.
+    """
     nb = jb.shape[0]
     nbord = ee.shape[0]
     s = ee.copy()
@@ -157,9 +251,23 @@ def solve_block_arrow(jb, cb, db, ee, r, block_nodes, block_size, block_band, bo
 
 
 class BlockLayout(NamedTuple):
-    """The block-arrow layout of the Jacobian: the block and local index of every node
-    (block -1: border), the nodes of each block in their local order, the block sizes, the
-    half-bandwidth of each block in that order (``size - 1``: dense), the border nodes."""
+    """The block-arrow layout of a network Jacobian (integer index arrays).
+
+    Attributes
+    ----------
+    node_block : ndarray
+        Block of every node (n_states,) [-]; -1 for a border node.
+    node_local : ndarray
+        Index of every node (n_states,) [-] in its block's local order, or in the border.
+    block_nodes : ndarray
+        Global node of each block's local index (nb, m) [-].
+    block_size : ndarray
+        Nodes in each block (nb,) [-].
+    block_band : ndarray
+        Half-bandwidth of each block in its local order (nb,) [-] (``size - 1``: dense).
+    border_nodes : ndarray
+        Global index of each border node (nbord,) [-].
+    """
 
     node_block: np.ndarray
     node_local: np.ndarray

@@ -1,5 +1,14 @@
-"""Efficiency map of a pump (``gearpump map``): η_v, η_hm, η_t and the shaft torque over
-speed x outlet pressure (x viscosity), with catalogue-style figures."""
+r"""Efficiency map of a pump (``gearpump map``), with catalogue-style figures.
+
+η_v, η_hm, η_t and the shaft torque over speed x outlet pressure (x viscosity). The
+efficiencies are those of ISO 4409: the volumetric efficiency
+:math:`\eta_v = Q_e/(V_i n)` (derived displacement :math:`V_i` of ISO 8426, as the LP
+summary defines it), the hydro-mechanical efficiency
+:math:`\eta_{hm} = V_i\,\Delta p/(2\pi T)` and the overall efficiency
+:math:`\eta_t = \eta_v\,\eta_{hm}` (the thesis' :math:`\eta_{HM}` of Eqn 38,
+:math:`T_d^{tot} = T_{shaft}(1 - \eta_{HM})`); the study that computes them is
+:mod:`gearpump.studies.efficiency`.
+"""
 
 from __future__ import annotations
 
@@ -29,11 +38,44 @@ _VARIABLES = {
 
 
 class EfficiencyMapResult(DatasetResult):
-    """Variables on (speed in rpm, outlet_pressure in Pa absolute, and viscosity in Pa s for a
-    3-D map)."""
+    """Efficiency map: variables on (speed, outlet_pressure[, viscosity]).
+
+    The coordinates are the speed [rpm], the absolute outlet pressure [Pa] and, for a 3-D
+    map, the dynamic viscosity [Pa s]; the variables are those of ``_VARIABLES`` (units in
+    their ``attrs``), the attributes the pump's name, the inlet pressure [Pa], the angular
+    step [rad], the wall time [s] and the number of points [-].
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The map (see :meth:`build`).
+    """
 
     @classmethod
     def build(cls, pump, speeds_rpm, outlet_pressures, viscosities, points, wall_time):
+        """Assemble the map from its points, speed-major.
+
+        Parameters
+        ----------
+        pump : PumpInput
+            The validated pump (its name, inlet pressure and angular step go to ``attrs``).
+        speeds_rpm : ndarray
+            Speeds (ns,) [rpm].
+        outlet_pressures : ndarray
+            Absolute outlet pressures (np,) [Pa].
+        viscosities : ndarray or None
+            Dynamic viscosities (nv,) [Pa s] of a 3-D map; None for a 2-D map.
+        points : list of dict
+            One dict per point, speed-major (then pressure, then viscosity), with every key
+            of ``_VARIABLES`` (SI values in the units listed there: [-], [N m], [m^3/s]).
+        wall_time : float
+            Wall time of the whole map [s].
+
+        Returns
+        -------
+        EfficiencyMapResult
+            The map on (speed, outlet_pressure[, viscosity]).
+        """
         dims = ("speed", "outlet_pressure") + (() if viscosities is None else ("viscosity",))
         shape = (len(speeds_rpm), len(outlet_pressures)) + (
             () if viscosities is None else (len(viscosities),))
@@ -107,7 +149,18 @@ class EfficiencyMapResult(DatasetResult):
         return fig
 
     def plot_files(self, path) -> list:
-        """Write :meth:`plot`'s figure to ``path`` (atomic); returns ``[path]``."""
+        """Write :meth:`plot`'s figure to ``path`` (atomically).
+
+        Parameters
+        ----------
+        path : str or Path
+            The image file; its suffix picks the format.
+
+        Returns
+        -------
+        list of Path
+            ``[path]``, the file written.
+        """
         from gearpump.plotting import save_figure
 
         return [save_figure(self.plot(), path)]
