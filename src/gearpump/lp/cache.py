@@ -52,6 +52,7 @@ import numpy as np
 from gearpump.atomic_files import remove_stale_parts, replace_file_bytes
 from gearpump.lp.tables import CycleTables, build_cycle_tables
 
+#: the format tag stored in every entry (``_format``); an entry of another format is rebuilt
 CACHE_FORMAT = "gearpump-lp-tables-2"
 
 #: the module whose (transitive) imports build the tables
@@ -79,14 +80,16 @@ def _module_path(name: str) -> Path | None:
 
 
 def _source_of(name: str) -> bytes:
-    """The source text of a builder module (the input of the builder hash); empty where an
-    installation ships no source (the package version still counts)."""
+    """Return the source text of a builder module (the input of the builder hash).
+
+    Empty where an installation ships no source (the package version still counts).
+    """
     path = _module_path(name)
     return b"" if path is None else path.read_bytes()
 
 
 def _imported_modules(name: str) -> set[str]:
-    """The gearpump modules that module ``name`` imports anywhere in its text."""
+    """Return the gearpump modules that module ``name`` imports anywhere in its text."""
     found = set()
     for node in ast.walk(ast.parse(_source_of(name))):
         if isinstance(node, ast.Import):
@@ -112,8 +115,18 @@ NOT_BUILDERS = ("gearpump.results", "gearpump.plotting")
 
 @lru_cache(maxsize=1)
 def builder_modules() -> tuple[str, ...]:
-    """Every gearpump module that :data:`BUILDER_ROOT` imports, directly or not (sorted),
-    except the result and plotting packages (:data:`NOT_BUILDERS`)."""
+    """List every gearpump module that :data:`BUILDER_ROOT` imports, directly or not.
+
+    Imports anywhere in a module's text count (function-level ones included), and a
+    package's import counts its ``__init__``; the result and plotting packages
+    (:data:`NOT_BUILDERS`) are not followed. Read from the source with :mod:`ast`, nothing
+    is imported; cached for the process.
+
+    Returns
+    -------
+    tuple of str
+        The dotted module names, sorted, :data:`BUILDER_ROOT` included.
+    """
     seen, todo = set(), [BUILDER_ROOT]
     while todo:
         name = todo.pop()
@@ -132,7 +145,16 @@ def _package_version() -> str:
 
 
 def builders_hash() -> str:
-    """Hash of the package version and the source of every module that builds the tables."""
+    """Hash the package version and the source of every module that builds the tables.
+
+    SHA-256 over ``"gearpump VERSION"`` and, per module of :func:`builder_modules`, its name
+    and the SHA-256 of its source: an edit to any of them (a docstring included) changes it.
+
+    Returns
+    -------
+    str
+        The first 20 hexadecimal digits of the hash.
+    """
     digest = hashlib.sha256(f"gearpump {_package_version()}\n".encode())
     for name in builder_modules():
         digest.update(f"{name}\n".encode())
@@ -141,7 +163,7 @@ def builders_hash() -> str:
 
 
 def _canonical(value):
-    """A JSON-able, exact form of a table input (floats by repr, outlines as coordinates)."""
+    """Return a JSON-able, exact form of a table input (floats by repr, outlines as coordinates)."""
     if hasattr(value, "exterior"):                      # a shapely Polygon
         return [list(map(float, xy)) for xy in value.exterior.coords]
     if isinstance(value, dict):
@@ -159,9 +181,38 @@ def _canonical(value):
 
 def tables_key(pair, outlet_angle: float, inlet_angle: float, grooves, angular_step: float,
                flank_points: int) -> str:
-    """Hash of every input of :func:`~gearpump.lp.tables.build_cycle_tables` that changes
-    the tables: the gear pair's fields, port angles [rad], groove outlines [m], the angular
-    step [rad] and the flank points [-]; the entry's file name."""
+    """Hash every input of :func:`~gearpump.lp.tables.build_cycle_tables` that changes the tables.
+
+    SHA-256 of a JSON text with sorted keys in which floats are written exactly (by
+    ``repr``) and polygons as their coordinates.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair; every dataclass field counts.
+    outlet_angle : float
+        Outlet port angle [rad] from the line of centres.
+    inlet_angle : float
+        Inlet port angle [rad] from the line of centres.
+    grooves : tuple or None
+        The (outlet, inlet) relief-groove outlines (shapely Polygons, coordinates [m]), or
+        None.
+    angular_step : float
+        The angular step asked for [rad].
+    flank_points : int
+        Points per involute flank [-].
+
+    Returns
+    -------
+    str
+        The first 20 hexadecimal digits of the hash: the entry's file name ``KEY.npz``.
+
+    Raises
+    ------
+    TypeError
+        An input with no canonical form (not a number, string, array, dict, sequence or
+        polygon).
+    """
     payload = {"pair": {f.name: _canonical(getattr(pair, f.name)) for f in fields(pair)},
                "outlet": outlet_angle, "inlet": inlet_angle, "grooves": _canonical(grooves),
                "step": angular_step, "flank_points": flank_points}
@@ -170,6 +221,14 @@ def tables_key(pair, outlet_angle: float, inlet_angle: float, grooves, angular_s
 
 
 def cache_dir() -> Path:
+    """Return the folder of the table entries.
+
+    Returns
+    -------
+    Path
+        ``$GEARPUMP_CACHE/lp-tables`` (default ``~/.cache/gearpump/lp-tables``); not created
+        here.
+    """
     root = os.environ.get("GEARPUMP_CACHE") or os.path.join(os.path.expanduser("~"), ".cache",
                                                             "gearpump")
     return Path(root) / "lp-tables"
@@ -188,8 +247,16 @@ def _warn_unusable(folder: Path, exc: OSError) -> None:
 
 
 def check_cache_usable() -> bool:
-    """Whether the cache folder exists or can be made, and takes a new file; warns once per
-    run (and for the workers it starts afterwards) when it cannot."""
+    """Tell whether the cache folder exists or can be made, and takes a new file.
+
+    Makes the folder and writes and removes a probe file in it. When that fails, one warning
+    line goes to stderr, once per run (the workers started afterwards do not repeat it).
+
+    Returns
+    -------
+    bool
+        True when the cache can be used.
+    """
     folder = cache_dir()
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -212,7 +279,7 @@ def _checksum(arrays: dict) -> str:
 
 
 def _entry_bytes(tables: CycleTables, key: str, builders: str | None = None) -> bytes:
-    """The file of an entry for inputs ``key`` built by ``builders`` (default: this code)."""
+    """Return the file of an entry for inputs ``key`` built by ``builders`` (default: this code)."""
     arrays = {f.name: np.asarray(getattr(tables, f.name)) for f in fields(tables)}
     buffer = io.BytesIO()
     np.savez(buffer, _format=np.array(CACHE_FORMAT), _key=np.array(key),
@@ -251,8 +318,10 @@ def _check_shapes(t: CycleTables) -> None:
 
 
 def _load(path: Path, key: str) -> CycleTables:
-    """The tables of the entry at ``path`` for inputs ``key``, built by this code;
-    :class:`CacheEntryError` if it must not be used."""
+    """Read the tables of the entry at ``path`` for inputs ``key``, built by this code.
+
+    Raises :class:`CacheEntryError` if it must not be used.
+    """
     builders = builders_hash()
     names = [f.name for f in fields(CycleTables)]
     try:
@@ -294,19 +363,66 @@ def _save(path: Path, tables: CycleTables, key: str) -> None:
 
 
 class TableInputs(NamedTuple):
-    """SI inputs of the table builder besides the pair and the grooves (built from a pump
-    file by :func:`gearpump.studies.inputs.table_inputs`)."""
+    """SI inputs of the table builder besides the pair and the grooves.
 
-    outlet_port_angle: float     # [rad]
-    inlet_port_angle: float      # [rad]
-    angular_step: float          # [rad]
-    flank_points: int            # points per involute flank [-]
+    Built from a pump file by :func:`gearpump.studies.inputs.table_inputs`.
+
+    Attributes
+    ----------
+    outlet_port_angle : float
+        Angle of the outlet port's edge from the line of centres [rad].
+    inlet_port_angle : float
+        Angle of the inlet port's edge from the line of centres [rad].
+    angular_step : float
+        The angular step asked for [rad] (the tables use a whole number of frames per cycle).
+    flank_points : int
+        Points per involute flank [-].
+    """
+
+    outlet_port_angle: float
+    inlet_port_angle: float
+    angular_step: float
+    flank_points: int
 
 
 def cached_cycle_tables(pair, inputs: TableInputs, grooves, use_cache: bool = True,
                         progress: bool = False, workers: int = 1) -> CycleTables:
-    """The tables of ``pair`` at ``inputs``, from the cache when a valid entry is there; a
-    build runs on ``workers`` processes (1: no pool)."""
+    """Return the LP geometry tables of ``pair``, from the cache when a valid entry is there.
+
+    An entry is looked up by :func:`tables_key`; a missing, stale or damaged one (one line on
+    stderr) is rebuilt by :func:`~gearpump.lp.tables.build_cycle_tables` and written
+    atomically. An unusable cache folder costs one warning line and the tables are built
+    without it.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+    inputs : TableInputs
+        Port angles [rad], angular step [rad] and flank points [-].
+    grooves : tuple or None
+        The (outlet, inlet) relief-groove outlines (shapely Polygons, coordinates [m]), or
+        None.
+    use_cache : bool
+        False: always build, neither read nor write the cache.
+    progress : bool
+        Show a progress bar while building.
+    workers : int
+        Processes for a build (1: in this process, no pool).
+
+    Returns
+    -------
+    CycleTables
+        The tables over one mesh cycle.
+
+    Raises
+    ------
+    KinematicsError
+        From the build: field ``angular_step``, a step too coarse to resolve the double
+        contact.
+    BudgetError
+        From the build: field ``max_time``, once the run's time budget is spent.
+    """
     outlet, inlet, step, points = inputs
 
     def build():

@@ -1,4 +1,4 @@
-"""Control volumes of the meshing zone in one transverse frame (thesis §3.2, Figs 15-16).
+r"""Control volumes of the meshing zone in one transverse frame (thesis §3.2, Figs 15-16).
 
 Every tooth space is one control volume (CV). Away from the mesh a CV is the space's sector
 of the fluid. In the mesh the fluid is one meandering channel between the two gears; it is
@@ -20,7 +20,7 @@ curves and handed over between the CVs (:func:`gearpump.lp.tables.volume_jumps`)
 Connections found per frame (areas are per unit facewidth, i.e. lengths [m]):
 
 - throat: the two CVs on either side of a cut throat, width = throat length, and the
-  equivalent radius :math:`R_e = \\rho_1\\rho_2/(\\rho_1+\\rho_2)` of the two flanks at its
+  equivalent radius :math:`R_e = \rho_1\rho_2/(\rho_1+\rho_2)` of the two flanks at its
   ends (:func:`throat_radius`; the gap law of :mod:`gearpump.fluid.flow_laws`);
 - interface: two CVs of one open segment that share a boundary, width = its length;
 - port: CV boundary on a tip-circle arc inside a casing port (outside the other tip circle);
@@ -46,16 +46,36 @@ _SIDE_OFFSET = 2e-6       # [m] probe offset across a throat to find its two CVs
 
 @dataclass(frozen=True)
 class FrameCells:
-    """CVs and connections of one frame; CV keys are ``(gear, local space index)``."""
+    r"""CVs and connections of one frame; CV keys are ``(gear, local space index)``.
 
-    area: dict                      # (g, s) -> transverse area [m^2]
-    throats: list                   # [((g, s), (g, s), width [m], equivalent radius [m])]
-    interfaces: list                # [((g, s), (g, s), length [m])]
-    port_length: dict               # (g, s) -> (outlet [m], inlet [m])
-    groove_area: dict               # (g, s) -> (outlet groove [m^2], inlet groove [m^2])
-    min_throat: float               # smallest open throat [m] (nan when none)
-    load: dict = None               # (g, s) -> (2, 3): per gear, (a_x, a_y, a_T) per unit
-    #                                 pressure and facewidth: F = p b (a_x, a_y), T = p b a_T
+    Attributes
+    ----------
+    area : dict
+        ``(g, s) -> transverse area [m^2]`` of each CV.
+    throats : list
+        ``((g, s), (g, s), width [m], equivalent radius [m])`` of each cut throat.
+    interfaces : list
+        ``((g, s), (g, s), length [m])`` of each shared boundary inside an open segment.
+    port_length : dict
+        ``(g, s) -> (outlet [m], inlet [m])``: CV boundary length on the port arcs.
+    groove_area : dict
+        ``(g, s) -> (outlet groove [m^2], inlet groove [m^2])``: overlap with the grooves
+        (empty without grooves).
+    min_throat : float
+        Smallest open throat [m] (nan when none).
+    load : dict
+        ``(g, s) -> (2, 5)``: per gear, :math:`(a_x, a_y)` [m], :math:`a_T` [m^2] and the two
+        torque moments [m^3] per unit pressure and facewidth, :math:`F = p\,b\,(a_x, a_y)`,
+        :math:`T = p\,b\,a_T` (:func:`_load_influence`).
+    """
+
+    area: dict
+    throats: list
+    interfaces: list
+    port_length: dict
+    groove_area: dict
+    min_throat: float
+    load: dict = None
 
 
 def _tooth_tip(tpl: MeshTemplates, gear: int, angle: float) -> np.ndarray:
@@ -66,8 +86,24 @@ def _tooth_tip(tpl: MeshTemplates, gear: int, angle: float) -> np.ndarray:
 
 
 def adjacent_tooth_pairs(tpl: MeshTemplates, theta1: float) -> set[tuple[int, int]]:
-    """Pairs (gear-1 tooth k, gear-2 tooth j) that face each other across a throat that cuts
-    the fluid at ``theta1``: one of the two has its tip inside the other gear's tip circle."""
+    """Find the tooth pairs that face each other across a throat that cuts the fluid.
+
+    A throat cuts when one of its two teeth has its tip inside the other gear's tip circle
+    (module docstring; the minimum-distance CV boundary of thesis §3.2 after Vacca et al.
+    2010). Only teeth of the templates' window count.
+
+    Parameters
+    ----------
+    tpl : MeshTemplates
+        The mesh-frame templates of the pair.
+    theta1 : float
+        Driving-gear angle of the frame [rad].
+
+    Returns
+    -------
+    set of tuple of int
+        Pairs ``(k, j)`` [-] of a gear-1 tooth k and a gear-2 tooth j.
+    """
     pair = tpl.pair
     a = pair.center_distance
     z1, z2 = pair.teeth
@@ -90,8 +126,11 @@ def adjacent_tooth_pairs(tpl: MeshTemplates, theta1: float) -> set[tuple[int, in
 
 
 def _throat_lines(tpl: MeshTemplates, theta1: float, pairs) -> list:
-    """(k, j, width, (p1, p2)) for each tooth pair: shortest line between the facing halves of
-    the two tooth outlines (each half runs from the tip centre to the mid-space root)."""
+    """Return ``(k, j, width, (p1, p2))`` for each tooth pair.
+
+    The shortest line between the facing halves of the two tooth outlines (each half runs
+    from the tip centre to the mid-space root).
+    """
     pair = tpl.pair
     a = pair.center_distance
     z1, z2 = pair.teeth
@@ -118,12 +157,26 @@ def _throat_lines(tpl: MeshTemplates, theta1: float, pairs) -> list:
 
 
 def throat_radius(pair, ends) -> float:
-    """Equivalent radius [m] :math:`R_e = \\rho_1\\rho_2/(\\rho_1+\\rho_2)` of the two flanks
-    at the ends ``ends`` (2, 2) [m] (pump frame: gear 1 end first) of a throat. The radius of
-    curvature of an involute at radius r is its distance along the line of action from the
-    base-circle tangent point, :math:`\\rho = \\sqrt{r^2 - r_b^2}` (Litvin & Fuentes, *Gear
-    Geometry and Applied Theory*, 2004, §10.3); an end on the fillet or the tip rounding is
-    given the involute value at its radius (0 below the base circle)."""
+    r"""Return the equivalent radius of the two flanks at the ends of a throat.
+
+    :math:`R_e = \rho_1\rho_2/(\rho_1+\rho_2)`. The radius of curvature of an involute at
+    radius r is its distance along the line of action from the base-circle tangent point,
+    :math:`\rho = \sqrt{r^2 - r_b^2}` (Litvin & Fuentes, *Gear Geometry and Applied Theory*,
+    2004, §10.3); an end on the fillet or the tip rounding is given the involute value at its
+    radius (0 below the base circle). The gap law of :mod:`gearpump.fluid.flow_laws` reads it.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (centre distance [m], base radii [m]).
+    ends : array_like
+        The throat's two end points (2, 2) [m] in the pump frame, gear 1's end first.
+
+    Returns
+    -------
+    float
+        :math:`R_e` [m]; 0 when both ends lie on or below their base circles.
+    """
     rho = []
     for g, centre in ((0, (0.0, 0.0)), (1, (pair.center_distance, 0.0))):
         r = math.hypot(ends[g][0] - centre[0], ends[g][1] - centre[1])
@@ -144,8 +197,11 @@ def _space_sector(tpl: MeshTemplates, gear: int, s: int, rotation: float) -> Pol
 
 
 def _root_point(tpl: MeshTemplates, gear: int, s: int, rotation: float) -> Point:
-    """A point in the fluid at the root of space ``s``: mid-space, half-way between the
-    root circle and the other gear's tip circle seen from this centre."""
+    """Return a point in the fluid at the root of space ``s``.
+
+    Mid-space, half-way between the root circle and the other gear's tip circle seen from
+    this centre.
+    """
     pair = tpl.pair
     a = pair.center_distance
     z = pair.teeth[gear]
@@ -158,9 +214,27 @@ def _root_point(tpl: MeshTemplates, gear: int, s: int, rotation: float) -> Point
 
 
 def port_arcs(tpl: MeshTemplates, outlet_angle: float, inlet_angle: float):
-    """Tip-circle arcs open to the outlet and inlet ports, outside the other tip circle, as
-    thin strips (0.1 um either side) that pick the CV boundary lying on them:
-    ``{(gear, 'outlet'|'inlet'): Polygon or None}``. Angles from the line of centres."""
+    """Return the tip-circle arcs open to the ports, as thin strips.
+
+    Each arc lies outside the other gear's tip circle and is buffered 0.1 um either side, so
+    that it picks the CV boundary lying on it (the port connections of the module
+    docstring).
+
+    Parameters
+    ----------
+    tpl : MeshTemplates
+        The mesh-frame templates of the pair.
+    outlet_angle : float
+        Angle of the outlet port's edge from the line of centres [rad].
+    inlet_angle : float
+        Angle of the inlet port's edge from the line of centres [rad].
+
+    Returns
+    -------
+    dict
+        ``{(gear, 'outlet'|'inlet'): Polygon or None}`` (coordinates [m]; None where the port
+        does not reach past the tip-circle overlap).
+    """
     pair = tpl.pair
     a = pair.center_distance
     arcs = {}
@@ -186,7 +260,27 @@ def analyse_frame(tpl: MeshTemplates, theta1: float, arcs: dict,
                   grooves: tuple | None) -> FrameCells:
     """Divide the fluid of frame ``theta1`` into CVs and find their connections.
 
-    ``grooves``: (outlet polygon, inlet polygon) or None.
+    The division of the module docstring (thesis §3.2, Figs 15-16: the CV is "limited by the
+    minimum distance between the flanks of two meshing teeth", after Vacca et al. 2010):
+    the cut throats split the meandering channel, an open segment is shared by chord and
+    sectors, and each CV gets its throats, interfaces, port lengths, groove overlaps and
+    load influence.
+
+    Parameters
+    ----------
+    tpl : MeshTemplates
+        The mesh-frame templates of the pair.
+    theta1 : float
+        Driving-gear angle of the frame [rad].
+    arcs : dict
+        The port strips of :func:`port_arcs`.
+    grooves : tuple or None
+        (outlet polygon, inlet polygon) in the pump frame (coordinates [m]), or None.
+
+    Returns
+    -------
+    FrameCells
+        The CVs and connections of the frame.
     """
     pair = tpl.pair
     z = pair.teeth
@@ -320,17 +414,17 @@ def analyse_frame(tpl: MeshTemplates, theta1: float, arcs: dict,
 
 
 def _load_influence(tpl: MeshTemplates, reg, merged: dict) -> dict:
-    """Force and torque per unit pressure and facewidth that each CV exerts on each gear.
+    r"""Force and torque per unit pressure and facewidth that each CV exerts on each gear.
 
     A uniform pressure :math:`p` on an open piece of a gear's outline, traversed
-    counter-clockwise round the gear from :math:`\\mathbf s` to :math:`\\mathbf e`, gives
-    :math:`\\mathbf F = -p\\,b\\int\\mathbf n\\,ds = p\\,b\\,(-(e_y-s_y),\\;e_x-s_x)` and
-    :math:`T_z = p\\,b\\,(|\\mathbf e-\\mathbf O|^2-|\\mathbf s-\\mathbf O|^2)/2` about the gear
-    centre :math:`\\mathbf O` (the end-point identity of loads/boundary.py): only the end
+    counter-clockwise round the gear from :math:`\mathbf s` to :math:`\mathbf e`, gives
+    :math:`\mathbf F = -p\,b\int\mathbf n\,ds = p\,b\,(-(e_y-s_y),\;e_x-s_x)` and
+    :math:`T_z = p\,b\,(|\mathbf e-\mathbf O|^2-|\mathbf s-\mathbf O|^2)/2` about the gear
+    centre :math:`\mathbf O` (the end-point identity of loads/boundary.py): only the end
     points of each wetted piece matter.
 
-    Two more columns hold the first moments :math:`\\int (\\mathbf r - \\mathbf O)\\,
-    d(|\\mathbf r - \\mathbf O|^2/2)` along the same pieces (:func:`torque_moments`): the
+    Two more columns hold the first moments :math:`\int (\mathbf r - \mathbf O)\,
+    d(|\mathbf r - \mathbf O|^2/2)` along the same pieces (:func:`torque_moments`): the
     moments about x and y of the axial force of a helical gear, whose local density is
     proportional to the torque's (loads/helical.py).
     """
@@ -363,10 +457,25 @@ def _load_influence(tpl: MeshTemplates, reg, merged: dict) -> dict:
 
 
 def torque_moments(points) -> np.ndarray:
-    """:math:`\\int \\mathbf r\\,d(|\\mathbf r|^2/2)` [m^4] along the polyline ``points``
-    (k, 2), exact on each straight segment :math:`\\mathbf s \\to \\mathbf s + \\mathbf d`:
-    :math:`\\mathbf s(\\mathbf s\\cdot\\mathbf d) + \\mathbf s|\\mathbf d|^2/2 +
-    \\mathbf d(\\mathbf s\\cdot\\mathbf d)/2 + \\mathbf d|\\mathbf d|^2/3`."""
+    r"""Integrate :math:`\int \mathbf r\,d(|\mathbf r|^2/2)` along a polyline.
+
+    Exact on each straight segment :math:`\mathbf s \to \mathbf s + \mathbf d`
+    (:math:`\mathbf r = \mathbf s + t\,\mathbf d`, :math:`t \in [0, 1]`):
+    :math:`\mathbf s(\mathbf s\cdot\mathbf d) + \mathbf s|\mathbf d|^2/2 +
+    \mathbf d(\mathbf s\cdot\mathbf d)/2 + \mathbf d|\mathbf d|^2/3`. These are the moments
+    about x and y of the axial force of a helical gear, whose local density is proportional
+    to the torque's (:mod:`gearpump.loads.helical`).
+
+    Parameters
+    ----------
+    points : array_like
+        The polyline's vertices (k, 2) [m], relative to the gear centre.
+
+    Returns
+    -------
+    ndarray
+        The integral (2,) [m^3].
+    """
     pts = np.asarray(points, dtype=float)
     s, d = pts[:-1], np.diff(pts, axis=0)
     sd = np.sum(s * d, axis=1)[:, None]

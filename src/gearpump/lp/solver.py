@@ -60,25 +60,70 @@ COARSE_STEP = math.radians(1.0)
 
 @dataclass(frozen=True)
 class LPSolverSettings:
-    """Everything the periodic driver reads (SI; frozen)."""
+    r"""Everything the periodic driver reads (SI; frozen).
 
-    angular_step: float                  # table step of the run [rad]
-    max_cycles: int                      # mesh cycles before the run is refused
-    periodic_tolerance: float            # cycle-to-cycle change, relative to the span [-]
-    newton_tolerance: float              # Newton correction that ends a step [Pa]
-    newton_start: int = NEWTON_START     # Newton iterations per attempt, cycles 1-2
-    newton_later: int = NEWTON_LATER     # the same from cycle 3 on
-    newton_attempts: int = NEWTON_ATTEMPTS  # attempts per step (predicted start, last state)
-    damping_fraction: float = 0.2        # largest Newton change, x max(dp, 1 bar) [-]
-    coarse_step: float = COARSE_STEP     # grid sequencing: step of the starting run [rad]
-    sequencing_ratio: float = 0.75       # sequence only below this x coarse_step [-]
-    load_relaxation: float = 0.5         # weight of the new load-orifice size per cycle [-]
+    Attributes
+    ----------
+    angular_step : float
+        Table step of the run [rad].
+    max_cycles : int
+        Mesh cycles before the run is refused [-].
+    periodic_tolerance : float
+        Cycle-to-cycle pressure change that ends the run, relative to
+        :math:`\max(P_{out} - P_{in}, 1\ \mathrm{bar})` [-].
+    newton_tolerance : float
+        Newton correction that ends a step [Pa].
+    newton_start : int
+        Newton iterations per attempt on cycles 1-2 [-].
+    newton_later : int
+        The same from cycle 3 on [-].
+    newton_attempts : int
+        Attempts per step (predicted start, then the last state) [-].
+    damping_fraction : float
+        Largest Newton change, times :math:`\max(P_{out} - P_{in}, 1\ \mathrm{bar})` [-].
+    coarse_step : float
+        Grid sequencing: angular step of the starting run [rad].
+    sequencing_ratio : float
+        Sequence only for a step below this times ``coarse_step`` [-].
+    load_relaxation : float
+        Weight of the new load-orifice size per cycle [-].
+    mass_balance_promise : float
+        Largest accepted mass balance error over the last cycle [-].
+    pressure_match : float
+        Largest accepted miss of the mean delivery-line pressure, as a fraction of
+        :math:`P_{out} - P_{in}`, with the load orifice sized here [-].
+    pressure_match_given_load : float
+        The same with the load orifice given by the caller [-].
+    """
+
+    angular_step: float
+    max_cycles: int
+    periodic_tolerance: float
+    newton_tolerance: float
+    newton_start: int = NEWTON_START
+    newton_later: int = NEWTON_LATER
+    newton_attempts: int = NEWTON_ATTEMPTS
+    damping_fraction: float = 0.2
+    coarse_step: float = COARSE_STEP
+    sequencing_ratio: float = 0.75
+    load_relaxation: float = 0.5
     mass_balance_promise: float = MASS_BALANCE_PROMISE
     pressure_match: float = PRESSURE_MATCH
     pressure_match_given_load: float = PRESSURE_MATCH_GIVEN_LOAD
 
     def at_step(self, step: float) -> LPSolverSettings:
-        """The same settings on another angular step [rad]."""
+        """Return the same settings on another angular step.
+
+        Parameters
+        ----------
+        step : float
+            The new angular step [rad].
+
+        Returns
+        -------
+        LPSolverSettings
+            A copy with ``angular_step = step``.
+        """
         from dataclasses import replace
 
         return replace(self, angular_step=step)
@@ -86,41 +131,119 @@ class LPSolverSettings:
 
 @dataclass(frozen=True)
 class LPProblem:
-    """One operating point, assembled: the network and what the driver needs besides (SI)."""
+    r"""One operating point, assembled: the network and what the driver needs besides (SI).
+
+    Attributes
+    ----------
+    network : LPNetwork
+        The CV network (:mod:`gearpump.lp.network`).
+    tables : CycleTables
+        The geometry tables of the run's angular step.
+    oil : OilState
+        The oil at the operating point (its packed density law included).
+    initial_pressures : ndarray
+        Starting state and boundary pressures (N + Nb,) [Pa].
+    speed : float
+        Driving-gear speed :math:`\omega_1` [rad/s].
+    displacement : float
+        Geometric displacement [m^3/rev].
+    inlet_pressure : float
+        Inlet pressure [Pa].
+    outlet_pressure : float
+        Asked delivery pressure [Pa].
+    orifice_mode : bool
+        The delivery line ends in a load orifice.
+    size_load : bool
+        The load orifice is sized for the outlet pressure.
+    slice_shifts : tuple
+        Frame shift of each axial slice (ns,) [frames].
+    preprocessing_time : float
+        Wall time spent on the tables and the network [s].
+    """
 
     network: LPNetwork
     tables: CycleTables
     oil: OilState
-    initial_pressures: np.ndarray   # (N + Nb,) starting state and boundary pressures [Pa]
-    speed: float                    # omega_1 [rad/s]
-    displacement: float             # [m^3/rev]
-    inlet_pressure: float           # [Pa]
-    outlet_pressure: float          # asked delivery pressure [Pa]
-    orifice_mode: bool              # delivery line with a load orifice
-    size_load: bool                 # the load orifice is sized for the outlet pressure
+    initial_pressures: np.ndarray
+    speed: float
+    displacement: float
+    inlet_pressure: float
+    outlet_pressure: float
+    orifice_mode: bool
+    size_load: bool
     slice_shifts: tuple
-    preprocessing_time: float       # [s]
+    preprocessing_time: float
 
 
 @dataclass(frozen=True)
 class LPSolution:
-    """Raw periodic solution over one mesh cycle, with what is needed to post-process it."""
+    r"""Raw periodic solution over one mesh cycle, with what is needed to post-process it.
+
+    Attributes
+    ----------
+    network : LPNetwork
+        The CV network solved.
+    tables : CycleTables
+        Its geometry tables.
+    oil : OilState
+        The oil.
+    pressures : ndarray
+        State pressures (n, N) [Pa] at each frame of the last cycle.
+    boundary_flow : ndarray
+        Net mass inflow (n, 2) [kg/s] into the inlet and the delivery end at each frame.
+    masses : tuple of ndarray
+        State masses (N,) [kg] at the last step and one step earlier (the BDF2 history).
+    cycles : int
+        Mesh cycles run [-].
+    converged : bool
+        The periodic tolerance was met without failed steps.
+    periodic_change : float
+        Last cycle-to-cycle change, relative to :math:`\max(P_{out} - P_{in}, 1\ \mathrm{bar})`
+        [-].
+    newton_failures : int
+        Failed steps of the last cycle [-].
+    max_newton : int
+        Most Newton iterations of one step [-].
+    newton_iterations : int
+        Newton iterations of the whole run [-].
+    mass_balance_error : float
+        Mass balance error over the last cycle, relative to the delivered mass [-]
+        (boundary outflow plus the BDF2-consistent storage change).
+    load_k : float
+        Load-orifice coefficient [m^3/(s Pa^0.5)] at the end (nan without a load orifice).
+    orifice_k : ndarray
+        Orifice coefficients used (n + 1, M) [m^3/(s Pa^0.5)] (the load column as sized).
+    speed : float
+        Driving-gear speed [rad/s].
+    displacement : float
+        Geometric displacement [m^3/rev].
+    inlet_pressure : float
+        Inlet pressure [Pa].
+    outlet_pressure : float
+        Asked delivery pressure [Pa].
+    wall_time : float
+        Wall time of the run, the coarse run of a sequence included [s].
+    preprocessing_time : float
+        Wall time spent on the tables and the networks [s].
+    slice_shifts : tuple
+        Frame shift of each axial slice (ns,) [frames].
+    """
 
     network: LPNetwork
     tables: CycleTables
     oil: OilState
-    pressures: np.ndarray        # (n, N) at each frame of the cycle
-    boundary_flow: np.ndarray    # (n, 2) net mass inflow into inlet / delivery end [kg/s]
+    pressures: np.ndarray
+    boundary_flow: np.ndarray
     masses: tuple[np.ndarray, np.ndarray]
     cycles: int
     converged: bool
-    periodic_change: float       # last cycle-to-cycle change, relative to the pressure span
+    periodic_change: float
     newton_failures: int
     max_newton: int
     newton_iterations: int
     mass_balance_error: float
     load_k: float
-    orifice_k: np.ndarray        # (n + 1, M) orifice coefficients used (load sized)
+    orifice_k: np.ndarray
     speed: float
     displacement: float
     inlet_pressure: float
@@ -131,7 +254,22 @@ class LPSolution:
 
 
 def newton_budget(settings: LPSolverSettings, frames: int) -> int:
-    """The most Newton iterations a run may do over ``frames`` frames per cycle."""
+    """Return the most Newton iterations a run may do.
+
+    ``newton_attempts x (2 newton_start + (max_cycles - 2) newton_later) x frames``.
+
+    Parameters
+    ----------
+    settings : LPSolverSettings
+        The driver's settings.
+    frames : int
+        Frames per mesh cycle [-].
+
+    Returns
+    -------
+    int
+        The bound [-].
+    """
     s = settings
     return s.newton_attempts * (2 * s.newton_start
                                 + (s.max_cycles - 2) * s.newton_later) * frames
@@ -158,12 +296,43 @@ def solve_periodic(build: Callable[[float], LPProblem], settings: LPSolverSettin
                    progress: bool = False) -> LPSolution:
     """Run the problem ``build(step)`` to the periodic steady state, and accept it.
 
-    ``build(step)`` assembles the problem on the angular step ``step`` [rad]; ``teeth``: of
-    the driving gear (frames per cycle). With ``sequencing`` (and a step finer than
-    ``sequencing_ratio x coarse_step``) the periodic state is first found on the coarse step
-    and its frame-0 pressures and load orifice start the fine run: the slow transients
-    (chambers, load) then die out on cheap cycles. ``initial`` (N,) [Pa] and ``initial_load``
-    (load-orifice coefficient) start the run instead (a given load is kept unless sized).
+    Each cycle integrates the continuity equation of every CV in the driving-gear angle
+    (thesis Eqn 27, in the conservative form of :mod:`gearpump.lp.integrator`), sizes the
+    load orifice, tests periodicity and relabels the CVs for the next cycle. With
+    ``sequencing`` (and a step finer than ``sequencing_ratio x coarse_step``) the periodic
+    state is first found on the coarse step and its frame-0 pressures and load orifice start
+    the fine run: the slow transients (chambers, load) then die out on cheap cycles.
+
+    Parameters
+    ----------
+    build : callable
+        ``build(step)`` assembles the :class:`LPProblem` on the angular step ``step`` [rad].
+    settings : LPSolverSettings
+        The driver's settings.
+    teeth : int
+        Teeth of the driving gear [-] (frames per cycle).
+    initial : ndarray or None
+        Starting state pressures (N,) [Pa] instead of the problem's (no sequencing then).
+    initial_load : float or None
+        Starting load-orifice coefficient [m^3/(s Pa^0.5)]; a given load is kept unless
+        sized.
+    sequencing : bool
+        Allow the coarse starting run.
+    progress : bool
+        Show a progress bar of the cycles.
+
+    Returns
+    -------
+    LPSolution
+        The accepted periodic solution (:func:`accept_solution`).
+
+    Raises
+    ------
+    ConvergenceError
+        The run is not accepted; the field names the setting to change (``max_cycles``,
+        ``angular_step``, ``newton_tolerance``, ``outlet_pressure``, ``speed``).
+    BudgetError
+        Field ``max_time``, once the run's time budget is spent.
     """
     t_start = time.perf_counter()
     first = None
@@ -197,7 +366,7 @@ def solve_periodic(build: Callable[[float], LPProblem], settings: LPSolverSettin
 def _run_cycles(problem: LPProblem, settings: LPSolverSettings, initial, initial_load: float,
                 keep_sizing: bool, progress: bool, t_start: float,
                 preprocessing: float) -> LPSolution:
-    """The cycle loop: integrate, size the load, test periodicity, relabel."""
+    """Run the cycle loop: integrate, size the load, test periodicity, relabel."""
     net, tables, oil = problem.network, problem.tables, problem.oil
     n = tables.n_steps
     n_states = net.n_states
@@ -296,7 +465,7 @@ def _run_cycles(problem: LPProblem, settings: LPSolverSettings, initial, initial
 
 def accept_solution(sol: LPSolution, settings: LPSolverSettings,
                     pressure_match: float | None) -> None:
-    """The promise of an LP result, or a :class:`ConvergenceError` naming what to change.
+    """Check the promise of an LP result, or raise a :class:`ConvergenceError` naming what to change.
 
     A solution is accepted only if it reached the periodic state, its mass balance error
     over the last cycle is at most ``settings.mass_balance_promise``, every number is finite,
@@ -307,6 +476,25 @@ def accept_solution(sol: LPSolution, settings: LPSolverSettings,
     sizing closes the load orifice, the delivery tends to zero and the relative mass balance
     error grows without bound (the campaign's 'converged' results with
     eta_v 1e-14 and 19 bar for 214 bar asked).
+
+    Parameters
+    ----------
+    sol : LPSolution
+        The periodic solution.
+    settings : LPSolverSettings
+        The driver's settings (tolerances and promises).
+    pressure_match : float or None
+        Largest accepted miss of the mean line pressure, as a fraction of the outlet-inlet
+        difference [-]; None: not checked.
+
+    Raises
+    ------
+    ConvergenceError
+        Field ``max_cycles`` (not periodic, or the load sizing did not settle),
+        ``angular_step`` (non-finite numbers, or a flow ratio above
+        :data:`SUSPICIOUS_ETA`), ``outlet_pressure`` (the pump does not deliver, or cannot
+        reach the pressure), ``newton_tolerance`` (mass balance) or ``speed`` (a negative
+        absolute pressure).
     """
     from gearpump.lp.postprocess import summarise
 
@@ -365,10 +553,27 @@ def accept_solution(sol: LPSolution, settings: LPSolverSettings,
 
 
 def accept_efficiency(eta_v: float, delta_p: float, settings: LPSolverSettings) -> None:
-    """Refuse a volumetric efficiency :math:`\\eta_v = Q_e/(V_i n)` above
-    ``1 + ETA_V_ROUNDING`` at a pressure difference ``delta_p`` > 0 [Pa]: the delivery at a
-    pressure above the inlet exceeds the model's own :math:`\\Delta p \\to 0` delivery,
-    which only an unconverged periodic state can give."""
+    r"""Refuse a volumetric efficiency above one at a positive pressure difference.
+
+    :math:`\eta_v = Q_e/(V_i n)` (ISO 4409, with the derived displacement :math:`V_i` of
+    ISO 8426) above ``1 + ETA_V_ROUNDING`` at :math:`\Delta p > 0`: the delivery at a
+    pressure above the inlet exceeds the model's own :math:`\Delta p \to 0` delivery, which
+    only an unconverged periodic state can give.
+
+    Parameters
+    ----------
+    eta_v : float
+        Volumetric efficiency [-].
+    delta_p : float
+        Outlet minus inlet pressure [Pa].
+    settings : LPSolverSettings
+        The driver's settings (named in the refusal).
+
+    Raises
+    ------
+    ConvergenceError
+        Field ``periodic_tolerance``, when :math:`\eta_v > 1 +` :data:`ETA_V_ROUNDING`.
+    """
     if delta_p > 0.0 and not eta_v <= 1.0 + ETA_V_ROUNDING:
         raise ConvergenceError(
             "periodic_tolerance", f"{settings.periodic_tolerance:.3g}",

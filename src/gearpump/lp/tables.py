@@ -1,11 +1,11 @@
-"""Geometry pre-processing of the LP model: tables over one mesh cycle (thesis §3.2).
+r"""Geometry pre-processing of the LP model: tables over one mesh cycle (thesis §3.2).
 
-All teeth are alike, so one mesh cycle :math:`2\\pi/z_1` of transverse frames holds the
+All teeth are alike, so one mesh cycle :math:`2\pi/z_1` of transverse frames holds the
 geometry of every control volume (CV): after a cycle, space *k* of gear 1 stands where
 space *k+1* stood at its start, and space *j* of gear 2 where *j-1* stood. The solver
 relabels the CVs at the end of each cycle and reuses the same tables.
 
-Per frame *i* (driving-gear angle :math:`i\\Delta\\vartheta`), for every CV *q* (gear-1
+Per frame *i* (driving-gear angle :math:`i\Delta\vartheta`), for every CV *q* (gear-1
 spaces first, then gear-2 spaces, in the frame's local numbering):
 
 - ``area``: transverse area [m^2] (:mod:`gearpump.lp.mesh_cells` in the mesh; the full
@@ -42,35 +42,104 @@ from gearpump.lp.mesh_cells import analyse_frame, port_arcs
 
 @dataclass(frozen=True)
 class CycleTables:
-    """Geometry of every CV over one mesh cycle (see the module docstring)."""
+    r"""Geometry of every CV over one mesh cycle (thesis §3.2; see the module docstring).
+
+    Frame *i* is the driving-gear angle :math:`i\,\Delta\vartheta`: the geometry is
+    "calculated and stored at a fixed angular step", the angular domain of thesis Eqn 27.
+    Z = z1 + z2 CVs (gear-1 spaces first), at most M connections per frame; transverse
+    quantities, per unit facewidth where they are areas of flow.
+
+    Attributes
+    ----------
+    step : float
+        Angular step of the frames [rad], :math:`2\pi/(z_1 n)`.
+    n_steps : int
+        Frames per mesh cycle n [-].
+    teeth : tuple of int
+        Teeth (z1, z2) [-] of the driving and the driven gear.
+    area : ndarray
+        Transverse area of each CV (n, Z) [m^2].
+    port_outlet : ndarray
+        Tip-circle length of each CV open to the outlet port (n, Z) [m].
+    port_inlet : ndarray
+        The same for the inlet port (n, Z) [m].
+    groove_outlet : ndarray
+        Overlap of each CV with the outlet relief groove on one plate (n, Z) [m^2].
+    groove_inlet : ndarray
+        The same for the inlet relief groove (n, Z) [m^2].
+    covered_arc : ndarray
+        Length of each space's tip opening under the bore (n, Z) [m].
+    tip_sealed : ndarray
+        Length of the tip land on the space's leading side that lies under the bore (n, Z) [m].
+    tip_angle : ndarray
+        Angle of that tip land from the line of centres (n, Z) [rad].
+    space_angle : ndarray
+        Angle of each space's centre from the line of centres, positive towards the inlet
+        (n, Z) [rad].
+    link_a : ndarray
+        First CV of each mesh connection (n, M) [-] (int; -1: unused).
+    link_b : ndarray
+        Second CV of each mesh connection (n, M) [-] (int).
+    link_width : ndarray
+        Width of each connection (n, M) [m]: the throat length or the interface length.
+    link_kind : ndarray
+        Kind of each connection (n, M) [-] (int): 0 throat, 1 interface.
+    link_radius : ndarray
+        Equivalent flank radius of a throat (n, M) [m] (0: interface),
+        :func:`gearpump.lp.mesh_cells.throat_radius`.
+    jump : ndarray
+        The V_var hand-over of thesis Eqn 26 (n, Z) [m^2]: the change of area when the set of
+        cutting throats changes between frames *i* and *i+1* (:func:`volume_jumps`).
+    load : ndarray
+        Load influence of each CV on each gear per unit pressure and facewidth
+        (n, Z, 2, 5): force (x, y) [m], torque [m^2] and the two torque moments [m^3]
+        (:func:`gearpump.lp.mesh_cells.torque_moments`); zero outside the mesh window.
+    in_window : ndarray
+        Flags (n, Z) [-] (bool): the CV was divided geometrically in this frame.
+    min_throat : ndarray
+        Smallest open throat of each frame (n,) [m] (nan when none).
+    full_area : tuple of float
+        Transverse area of a whole tooth space of each gear [m^2].
+    tip_land : tuple of float
+        Tip-land arc length of each gear [m].
+    mid_thickness : tuple of float
+        Tooth arc thickness at mid height of each gear [m].
+    """
 
     step: float
     n_steps: int
     teeth: tuple[int, int]
-    area: np.ndarray            # (n, Z)
-    port_outlet: np.ndarray     # (n, Z)
-    port_inlet: np.ndarray      # (n, Z)
-    groove_outlet: np.ndarray   # (n, Z)
-    groove_inlet: np.ndarray    # (n, Z)
-    covered_arc: np.ndarray     # (n, Z)
-    tip_sealed: np.ndarray      # (n, Z)
-    tip_angle: np.ndarray       # (n, Z)
-    space_angle: np.ndarray     # (n, Z) space centre from the line of centres, + to the inlet
-    link_a: np.ndarray          # (n, M) int, -1 unused
-    link_b: np.ndarray          # (n, M) int
-    link_width: np.ndarray      # (n, M)
-    link_kind: np.ndarray       # (n, M) int
-    link_radius: np.ndarray     # (n, M) equivalent flank radius of a throat [m] (0: interface)
-    jump: np.ndarray            # (n, Z)
-    load: np.ndarray            # (n, Z, 2, 5) force, torque and torque-moment influence on each
-                                #   gear (mesh window)
-    in_window: np.ndarray       # (n, Z) bool: the CV was divided geometrically in this frame
-    min_throat: np.ndarray      # (n,)
+    area: np.ndarray
+    port_outlet: np.ndarray
+    port_inlet: np.ndarray
+    groove_outlet: np.ndarray
+    groove_inlet: np.ndarray
+    covered_arc: np.ndarray
+    tip_sealed: np.ndarray
+    tip_angle: np.ndarray
+    space_angle: np.ndarray
+    link_a: np.ndarray
+    link_b: np.ndarray
+    link_width: np.ndarray
+    link_kind: np.ndarray
+    link_radius: np.ndarray
+    jump: np.ndarray
+    load: np.ndarray
+    in_window: np.ndarray
+    min_throat: np.ndarray
     full_area: tuple[float, float]
-    tip_land: tuple[float, float]          # tip land arc length [m]
-    mid_thickness: tuple[float, float]     # tooth arc thickness at mid height [m]
+    tip_land: tuple[float, float]
+    mid_thickness: tuple[float, float]
 
     def to_arrays(self) -> dict:
+        """Return the fields by name.
+
+        Returns
+        -------
+        dict
+            Field name -> value (the arrays themselves, not copies; units as in the class
+            docstring).
+        """
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
@@ -86,8 +155,11 @@ def _from_centre_line(gear: int, polar):
 
 
 def _analytic_openings(pair: GearPair, gear: int, centre_angle, lens, outlet_angle, inlet_angle):
-    """Port-open and bore-covered tip-opening lengths [m] of spaces centred at polar angle
-    ``centre_angle`` (arrays); ``lens``: half-angle of the tip-circle overlap."""
+    """Return the port-open and bore-covered tip-opening lengths [m] of the spaces.
+
+    Spaces centred at polar angle ``centre_angle`` (arrays); ``lens``: half-angle of the
+    tip-circle overlap.
+    """
     z = pair.teeth[gear]
     ra = pair.tip_radius[gear]
     p = 2 * math.pi / z
@@ -116,8 +188,24 @@ def _tip_sealing(pair: GearPair, gear: int, tooth_angle, lens, outlet_angle, inl
 
 
 def relabel_next_cycle(values: np.ndarray, z1: int) -> np.ndarray:
-    """Values of the CVs (last axis, local numbering) in the next cycle's numbering: gear-1
-    space *k* becomes *k+1*, gear-2 space *j* becomes *j-1*."""
+    r"""Renumber CV values for the next mesh cycle.
+
+    After one cycle :math:`2\pi/z_1` every space stands where its neighbour stood (module
+    docstring): gear-1 space *k* becomes *k+1*, gear-2 space *j* becomes *j-1* (cyclically).
+
+    Parameters
+    ----------
+    values : ndarray
+        Values of the Z = z1 + z2 CVs on the last axis, this cycle's local numbering
+        (gear-1 spaces first) [any units].
+    z1 : int
+        Teeth of the driving gear [-].
+
+    Returns
+    -------
+    ndarray
+        The same values in the next cycle's numbering [units of values] (a new array).
+    """
     out = np.empty_like(values)
     out[..., :z1] = np.roll(values[..., :z1], 1, axis=-1)
     out[..., z1:] = np.roll(values[..., z1:], -1, axis=-1)
@@ -125,7 +213,20 @@ def relabel_next_cycle(values: np.ndarray, z1: int) -> np.ndarray:
 
 
 def relabel_previous_cycle(values: np.ndarray, z1: int) -> np.ndarray:
-    """Inverse of :func:`relabel_next_cycle`."""
+    """Renumber CV values for the previous mesh cycle, the inverse of :func:`relabel_next_cycle`.
+
+    Parameters
+    ----------
+    values : ndarray
+        Values of the Z = z1 + z2 CVs on the last axis [any units].
+    z1 : int
+        Teeth of the driving gear [-].
+
+    Returns
+    -------
+    ndarray
+        The same values in the previous cycle's numbering [units of values] (a new array).
+    """
     out = np.empty_like(values)
     out[..., :z1] = np.roll(values[..., :z1], -1, axis=-1)
     out[..., z1:] = np.roll(values[..., z1:], 1, axis=-1)
@@ -133,15 +234,33 @@ def relabel_previous_cycle(values: np.ndarray, z1: int) -> np.ndarray:
 
 
 def volume_jumps(area: np.ndarray, z1: int, threshold: float = 1e-3) -> np.ndarray:
-    """The V_var hand-overs: discontinuities of the CV areas between frames *i* and *i+1*.
+    r"""Find the V_var hand-overs: discontinuities of the CV areas between frames *i* and *i+1*.
 
     A CV's division changes at discrete instants (a throat starts or stops cutting, a piece
     of an open segment changes owner), and its area jumps. With
-    :math:`\\Delta_i = A_{i+1}-A_i` the jump is the part of :math:`\\Delta_i` that the
-    neighbouring changes do not explain, :math:`J_i = \\Delta_i - (\\Delta_{i-1}+\\Delta_{i+1})/2`,
-    which is :math:`O(\\Delta\\vartheta^3 A''')` for a smooth area. Values below ``threshold``
+    :math:`\Delta_i = A_{i+1}-A_i` the jump is the part of :math:`\Delta_i` that the
+    neighbouring changes do not explain, :math:`J_i = \Delta_i - (\Delta_{i-1}+\Delta_{i+1})/2`,
+    which is :math:`O(\Delta\vartheta^3 A''')` for a smooth area. Values below ``threshold``
     times the largest area are smooth and set to zero; the jumps of one transition are made
-    to add up to zero (the fluid area of a frame does not jump).
+    to add up to zero (the fluid area of a frame does not jump). These are the
+    :math:`V^{var}` terms of the continuity equation, thesis Eqn 26 (Vacca et al. 2010, §2.1,
+    on the volume discontinuities of the meshing zone).
+
+    Parameters
+    ----------
+    area : ndarray
+        CV areas (n, Z) [m^2] over one cycle, local numbering; frames before and after the
+        cycle are taken from it by :func:`relabel_next_cycle` and
+        :func:`relabel_previous_cycle`.
+    z1 : int
+        Teeth of the driving gear [-].
+    threshold : float
+        Smallest jump kept, as a fraction of the largest area [-].
+
+    Returns
+    -------
+    ndarray
+        The jumps :math:`J_i` (n, Z) [m^2]; each frame's row adds up to zero.
     """
     n = area.shape[0]
     # frames -2, -1 and n, n+1 in this cycle's numbering
@@ -170,7 +289,20 @@ def volume_jumps(area: np.ndarray, z1: int, threshold: float = 1e-3) -> np.ndarr
 
 
 def cycle_frames(driving_teeth: int, angular_step: float) -> int:
-    """Frames per mesh cycle :math:`2\\pi/z_1` for the angular step [rad] (at least 8)."""
+    r"""Return the frames per mesh cycle :math:`2\pi/z_1` for an angular step.
+
+    Parameters
+    ----------
+    driving_teeth : int
+        Teeth :math:`z_1` of the driving gear [-].
+    angular_step : float
+        The angular step asked for [rad].
+
+    Returns
+    -------
+    int
+        :math:`\max(8, \mathrm{round}(2\pi/(z_1\,\Delta\vartheta)))` [-].
+    """
     return max(8, int(round(2 * math.pi / driving_teeth / angular_step)))
 
 
@@ -180,8 +312,10 @@ def _frames_chunk(job):
 
 
 def _all_frames(tpl, arcs, grooves, n, step, progress, workers):
-    """The frame analyses in order, on ``workers`` processes (the caller chooses; inside a
-    worker of a pool always one: pools never nest)."""
+    """Run the frame analyses in order, on ``workers`` processes.
+
+    The caller chooses; inside a worker of a pool always one: pools never nest.
+    """
     from gearpump.parallel import in_worker, map_in_processes
 
     thetas = [i * step for i in range(n)]
@@ -209,12 +343,45 @@ def _all_frames(tpl, arcs, grooves, n, step, progress, workers):
 def build_cycle_tables(pair: GearPair, outlet_angle: float, inlet_angle: float,
                        grooves: tuple | None, angular_step: float, flank_points: int = 120,
                        progress: bool = False, workers: int = 1) -> CycleTables:
-    """Sweep one mesh cycle and tabulate the CV geometry.
+    """Sweep one mesh cycle and tabulate the CV geometry (thesis §3.2, Figs 15-16).
 
-    ``workers``: processes for the frame analyses (1: in this process, no pool); the CLI and
-    the studies choose it, e.g. ``os.cpu_count()``.
+    The pair is taken at its minimum backlash; each frame of the mesh window is divided into
+    CVs by :func:`gearpump.lp.mesh_cells.analyse_frame`, the spaces outside it get their
+    analytic port openings, and the V_var hand-overs (thesis Eqn 26) come from
+    :func:`volume_jumps`.
 
-    ``grooves``: (outlet polygon, inlet polygon) as shapely Polygons in the pump frame, or None.
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair.
+    outlet_angle : float
+        Angle of the outlet port's edge from the line of centres [rad].
+    inlet_angle : float
+        Angle of the inlet port's edge from the line of centres [rad].
+    grooves : tuple or None
+        (outlet polygon, inlet polygon) as shapely Polygons in the pump frame
+        (coordinates [m]), or None.
+    angular_step : float
+        The angular step asked for [rad]; the tables use :func:`cycle_frames` frames.
+    flank_points : int
+        Points per involute flank [-].
+    progress : bool
+        Show a progress bar.
+    workers : int
+        Processes for the frame analyses (1: in this process, no pool); the CLI and the
+        studies choose it, e.g. ``os.cpu_count()``.
+
+    Returns
+    -------
+    CycleTables
+        The CV geometry over one mesh cycle.
+
+    Raises
+    ------
+    KinematicsError
+        Field ``angular_step``: the step is too coarse to resolve the double contact.
+    BudgetError
+        Field ``max_time``, once the run's time budget is spent.
     """
     pair = with_minimum_backlash(pair)
     z1, z2 = pair.teeth
