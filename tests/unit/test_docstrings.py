@@ -45,6 +45,10 @@ DOCUMENTED = (
     "loads/inputs.py", "loads/mesh_force.py", "loads/pressure_methods.py",
     "studies/drag.py", "studies/dynamics.py", "studies/geometry.py", "studies/inputs.py",
     "studies/micromotion.py", "studies/validation.py",
+    # third round
+    "_version.py", "fluid/density_kernel.py", "numerics/hydraulic_network.py",
+    "lp/__init__.py", "lp/cache.py", "lp/mesh_cells.py", "lp/solver.py", "lp/tables.py",
+    "results/efficiency_map.py",
 )
 
 SECTION = re.compile(r"^(?P<title>[A-Z][A-Za-z ]+)\n-{3,}\n", re.MULTILINE)

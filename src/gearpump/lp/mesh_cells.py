@@ -260,7 +260,7 @@ def analyse_frame(tpl: MeshTemplates, theta1: float, arcs: dict,
                   grooves: tuple | None) -> FrameCells:
     """Divide the fluid of frame ``theta1`` into CVs and find their connections.
 
-    The division of the module docstring (thesis §3.2, Figs 15-16: the CV is "limited by the
+    The division of the module docstring (thesis §3.2, Fig. 16: the CV is "limited by the
     minimum distance between the flanks of two meshing teeth", after Vacca et al. 2010):
     the cut throats split the meandering channel, an open segment is shared by chord and
     sectors, and each CV gets its throats, interfaces, port lengths, groove overlaps and

@@ -243,8 +243,8 @@ def volume_jumps(area: np.ndarray, z1: int, threshold: float = 1e-3) -> np.ndarr
     which is :math:`O(\Delta\vartheta^3 A''')` for a smooth area. Values below ``threshold``
     times the largest area are smooth and set to zero; the jumps of one transition are made
     to add up to zero (the fluid area of a frame does not jump). These are the
-    :math:`V^{var}` terms of the continuity equation, thesis Eqn 26 (Vacca et al. 2010, §2.1,
-    on the volume discontinuities of the meshing zone).
+    :math:`V^{var}` terms of the continuity equation, thesis Eqn 26 (the thesis refers to
+    its ref. [35], Vacca et al., §2.1, for the volume discontinuities of the meshing zone).
 
     Parameters
     ----------
