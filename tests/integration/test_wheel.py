@@ -34,18 +34,25 @@ ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 PACKAGE_DATA = ROOT / "src" / "gearpump" / "data"
 SHIPPED_SUFFIXES = (".toml", ".csv")   # what examples/ ships; its generator scripts stay out
+SHIPPED_FOLDERS = ("flow_maps",)       # sub-folders of examples/ whose data files ship too
 
 
 def shipped_names() -> list[str]:
-    return sorted(p.name for p in EXAMPLES.iterdir() if p.suffix in SHIPPED_SUFFIXES)
+    names = [p.name for p in EXAMPLES.iterdir() if p.suffix in SHIPPED_SUFFIXES]
+    for sub in SHIPPED_FOLDERS:
+        names += [f"{sub}/{p.name}" for p in (EXAMPLES / sub).iterdir()
+                  if p.suffix in SHIPPED_SUFFIXES]
+    return sorted(names)
 
 
 def test_package_copy_of_the_examples_equals_examples_folder():
     """examples/ is the source; src/gearpump/data/examples/ is its shipped copy, a real folder."""
     copy = PACKAGE_DATA / "examples"
     assert not copy.is_symlink() and copy.is_dir()
-    assert sorted(p.name for p in copy.iterdir()) == shipped_names(), \
-        "refresh it: cp examples/*.toml examples/*.csv src/gearpump/data/examples/"
+    assert sorted(p.relative_to(copy).as_posix() for p in copy.rglob("*") if p.is_file()) \
+        == shipped_names(), ("refresh it: cp examples/*.toml examples/*.csv "
+                             "src/gearpump/data/examples/; cp examples/flow_maps/*.csv "
+                             "src/gearpump/data/examples/flow_maps/")
     for name in shipped_names():
         assert (copy / name).read_bytes() == (EXAMPLES / name).read_bytes(), \
             f"{name} differs: cp examples/{name} src/gearpump/data/examples/"

@@ -42,6 +42,34 @@ class DischargeCoefficients(_Section):
     load: _Coefficient = Field(0.65, description="Load orifice at the end of the line [-].")
 
 
+class FlowMapsInput(_Section):
+    """User flow maps of the gap laws (table ``[lp.flow_maps]``, docs/flow-laws.md).
+
+    Attributes
+    ----------
+    tip : str, optional
+        CSV flow map of the tip gap (relative to the pump file): factor or flow against
+        clearance and pressure difference.
+    lateral : str, optional
+        CSV flow map of the lateral gap (factor or flow).
+    mesh : str, optional
+        CSV flow map of the mesh openings (factor or discharge_coefficient).
+    extrapolate : bool
+        Clamp to the map's edge values outside its range instead of refusing.
+    """
+
+    tip: str | None = Field(None, description="CSV flow map of the tip gap (relative to the "
+                                              "pump file): factor or flow against clearance "
+                                              "and pressure difference.")
+    lateral: str | None = Field(None, description="CSV flow map of the lateral gap (factor or "
+                                                  "flow).")
+    mesh: str | None = Field(None, description="CSV flow map of the mesh openings (factor or "
+                                               "discharge_coefficient).")
+    extrapolate: bool = Field(False, description="Outside a map's clearance or pressure range: "
+                                                 "clamp to its edge values (true) or refuse "
+                                                 "(false, default).")
+
+
 class BearingsInput(_Section):
     """Journal bearings of both gears (section ``[bearings]``).
 
@@ -102,6 +130,8 @@ class LPInput(_Section):
         1e-4 m.
     micromotion_iterations : int
         Most LP / loads / bearings iterations of the coupled solution, per grid level [-].
+    flow_maps : FlowMapsInput
+        User flow maps of the tip, lateral and mesh gaps (none by default).
     newton_tolerance : float
         Newton iterations stop when no pressure changes by more [Pa]; 1e-6 to 100 Pa (below 1e-6 Pa a
         correction is round-off of a pressure of hundreds of bar, and the iterations could never stop).
@@ -158,6 +188,9 @@ class LPInput(_Section):
         1e-3, description="Newton iterations stop when no pressure changes by more [Pa]; "
                           "1e-6 to 100 Pa (below 1e-6 Pa a correction is round-off of a "
                           "pressure of hundreds of bar, and the iterations could never stop).")
+    flow_maps: FlowMapsInput = Field(
+        default_factory=FlowMapsInput, description="User flow maps of the tip, lateral and "
+                                                   "mesh gaps (none by default).")
 
 
-__all__ = ["BearingsInput", "DischargeCoefficients", "LPInput"]
+__all__ = ["BearingsInput", "DischargeCoefficients", "FlowMapsInput", "LPInput"]

@@ -40,6 +40,8 @@ import math
 import numpy as np
 from numba import njit
 
+from gearpump.fluid.flow_maps import map_factor
+
 #: the minimum-gap cylinder approximation: integral of (1 + u^2)^(-3) du over the real line
 #: divided by pi, i.e. int dx / (h0 + x^2/(2 R_e))^3 = (3 pi / 8) sqrt(2 R_e) / h0^(5/2)
 CYLINDER_FACTOR = 3.0 * math.pi / 8.0
@@ -191,6 +193,56 @@ def gap_flow(pa, pb, g, q0, alpha, p_ref):
     return g * f * dp + q0, g * f - shear, -g * f - shear
 
 
+# --- the same laws with a user flow map (docs/flow-laws.md, "User flow maps") -----------------
+
+@njit(cache=True)
+def gap_flow_with_factor(pa, pb, g, q0, alpha, p_ref, fac, dfac):
+    r""":func:`gap_flow` with its Poiseuille term times a factor ``fac`` = F(|dP|) of slope
+    ``dfac`` = dF/d|dP| [1/Pa]: :math:`Q = g f F\Delta P + q_0`, the shear flow untouched;
+    :math:`\partial Q/\partial P_{a,b} = \pm g f F - \tfrac12\alpha g f F\Delta P
+    \pm g f |\Delta P| F'`. Returns (Q, dQ/dpa, dQ/dpb)."""
+    pm = 0.5 * (pa + pb)
+    f = math.exp(-alpha * (pm - p_ref)) * fac
+    dp = pa - pb
+    shear = 0.5 * alpha * g * f * dp
+    slope = g * math.exp(-alpha * (pm - p_ref)) * abs(dp) * dfac
+    return g * f * dp + q0, g * f - shear + slope, -g * f - shear - slope
+
+
+@njit(cache=True)
+def gap_orifice_flow_with_factor(pa, pb, k, r, fac, dfac):
+    r""":func:`gap_orifice_flow` with the orifice coefficient (its discharge coefficient)
+    times ``fac`` = F(|dP|) of slope ``dfac``: :math:`k_e = kF`, and
+    :math:`\partial Q/\partial k_e = 8\Delta P|\Delta P|/(k_e^3 S (R+S)^2)` adds
+    :math:`\pm 8\Delta P^2 k F'/(k_e^3 S (R+S)^2)` to the slopes. Returns (Q, dQ/dpa, dQ/dpb)."""
+    ke = k * fac
+    dp = pa - pb
+    s = math.sqrt(r * r + 4.0 * abs(dp) / (ke * ke))
+    extra = 8.0 * dp * dp * k * dfac / (ke * ke * ke * s * (r + s) * (r + s))
+    return 2.0 * dp / (r + s), 1.0 / s + extra, -1.0 / s - extra
+
+
+@njit(cache=True)
+def mapped_gap_flow(pa, pb, g, q0, alpha, p_ref, maps, m, h):
+    """:func:`gap_flow` of a branch of clearance ``h`` [m] under map ``m`` of ``maps``
+    (:class:`gearpump.fluid.flow_maps.MapTables`), factor at the instantaneous |dP|."""
+    fac, dfac = map_factor(maps.clearance, maps.pressure, maps.factor, maps.size, m, h,
+                           abs(pa - pb))
+    return gap_flow_with_factor(pa, pb, g, q0, alpha, p_ref, fac, dfac)
+
+
+@njit(cache=True)
+def mapped_opening_flow(pa, pb, k, dpt, r, maps, m, h):
+    """:func:`opening_flow` of an opening of width ``h`` [m] under map ``m``: the gap-orifice
+    law with its C_d times the map's factor (``r`` > 0; a regularised orifice, r = 0,
+    takes no map)."""
+    if r <= 0.0:
+        return orifice_flow(pa, pb, k, dpt)
+    fac, dfac = map_factor(maps.clearance, maps.pressure, maps.factor, maps.size, m, h,
+                           abs(pa - pb))
+    return gap_orifice_flow_with_factor(pa, pb, k, r, fac, dfac)
+
+
 # --- the same kernels over arrays (post-processing, tests) --------------------------------------
 
 @njit(cache=True)
@@ -211,29 +263,67 @@ def _gap_flows(pa, pb, g, q0, alpha, p_ref, valid, out):
             out[i] = 0.0
 
 
+@njit(cache=True)
+def _mapped_opening_flows(pa, pb, k, dpt, r, valid, maps, m, h, out):
+    for i in range(pa.shape[0]):
+        if not valid[i]:
+            out[i] = 0.0
+        elif m[i] >= 0:
+            out[i] = mapped_opening_flow(pa[i], pb[i], k[i], dpt[i], r[i], maps, m[i], h[i])[0]
+        else:
+            out[i] = opening_flow(pa[i], pb[i], k[i], dpt[i], r[i])[0]
+
+
+@njit(cache=True)
+def _mapped_gap_flows(pa, pb, g, q0, alpha, p_ref, valid, maps, m, h, out):
+    for i in range(pa.shape[0]):
+        if not valid[i]:
+            out[i] = 0.0
+        elif m[i] >= 0:
+            out[i] = mapped_gap_flow(pa[i], pb[i], g[i], q0[i], alpha, p_ref, maps, m[i],
+                                     h[i])[0]
+        else:
+            out[i] = gap_flow(pa[i], pb[i], g[i], q0[i], alpha, p_ref)[0]
+
+
 def _flat(*arrays):
     shape = np.broadcast_shapes(*(np.shape(a) for a in arrays))
     return shape, [np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), shape)).ravel()
                    for a in arrays]
 
 
-def opening_flows(pa, pb, k, dpt, r, valid=True):
-    """:func:`opening_flow` element-wise over arrays [m^3/s] (0 where not ``valid``)."""
-    shape, (pa, pb, k, dpt, r, v) = _flat(pa, pb, k, dpt, r, valid)
+def opening_flows(pa, pb, k, dpt, r, valid=True, maps=None, map_index=-1, clearance=0.0):
+    """:func:`opening_flow` element-wise over arrays [m^3/s] (0 where not ``valid``); with
+    ``maps`` (:class:`~gearpump.fluid.flow_maps.MapTables`), :func:`mapped_opening_flow`
+    where ``map_index`` >= 0, at the opening width ``clearance`` [m]."""
+    if maps is None:
+        shape, (pa, pb, k, dpt, r, v) = _flat(pa, pb, k, dpt, r, valid)
+        out = np.empty(pa.size)
+        _opening_flows(pa, pb, k, dpt, r, v != 0.0, out)
+        return out.reshape(shape)
+    shape, (pa, pb, k, dpt, r, v, m, h) = _flat(pa, pb, k, dpt, r, valid, map_index, clearance)
     out = np.empty(pa.size)
-    _opening_flows(pa, pb, k, dpt, r, v != 0.0, out)
+    _mapped_opening_flows(pa, pb, k, dpt, r, v != 0.0, maps, m.astype(np.int64), h, out)
     return out.reshape(shape)
 
 
-def gap_flows(pa, pb, g, q0, alpha, p_ref, valid=True):
-    """:func:`gap_flow` element-wise over arrays [m^3/s] (0 where not ``valid``)."""
-    shape, (pa, pb, g, q0, v) = _flat(pa, pb, g, q0, valid)
+def gap_flows(pa, pb, g, q0, alpha, p_ref, valid=True, maps=None, map_index=-1, clearance=0.0):
+    """:func:`gap_flow` element-wise over arrays [m^3/s] (0 where not ``valid``); with
+    ``maps``, :func:`mapped_gap_flow` where ``map_index`` >= 0, at ``clearance`` [m]."""
+    if maps is None:
+        shape, (pa, pb, g, q0, v) = _flat(pa, pb, g, q0, valid)
+        out = np.empty(pa.size)
+        _gap_flows(pa, pb, g, q0, float(alpha), float(p_ref), v != 0.0, out)
+        return out.reshape(shape)
+    shape, (pa, pb, g, q0, v, m, h) = _flat(pa, pb, g, q0, valid, map_index, clearance)
     out = np.empty(pa.size)
-    _gap_flows(pa, pb, g, q0, float(alpha), float(p_ref), v != 0.0, out)
+    _mapped_gap_flows(pa, pb, g, q0, float(alpha), float(p_ref), v != 0.0, maps,
+                      m.astype(np.int64), h, out)
     return out.reshape(shape)
 
 
 __all__ = ["CYLINDER_FACTOR", "cylinder_gap_resistance", "disk_shear_flow", "gap_flow",
-           "gap_flows", "gap_orifice_flow", "opening_flow", "opening_flows", "orifice_coefficient",
+           "gap_flow_with_factor", "gap_flows", "gap_orifice_flow", "gap_orifice_flow_with_factor",
+           "mapped_gap_flow", "mapped_opening_flow", "opening_flow", "opening_flows", "orifice_coefficient",
            "orifice_coefficient_for_flow", "orifice_flow", "shear_flow", "slit_resistance",
            "slot_conductance", "transition_pressure"]

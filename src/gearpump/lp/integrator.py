@@ -34,7 +34,8 @@ import numpy as np
 from numba import njit
 
 from gearpump.fluid.density_kernel import density
-from gearpump.fluid.flow_laws import gap_flow, opening_flow
+from gearpump.fluid.flow_laws import gap_flow, mapped_gap_flow, mapped_opening_flow, opening_flow
+from gearpump.fluid.flow_maps import MapTables, no_maps
 from gearpump.numerics.hydraulic_network import (
     BlockLayout,
     add_branch,
@@ -70,9 +71,13 @@ def _book_branch(a, b, up, q, dqa, dqb, p, law, net, want_jac, node_block, node_
 
 @njit(cache=True)
 def _branch_flows(i, p, law, oa, ob, ok, odpt, orr, la, lb, lg, lq, visc_alpha, p_ref,
-                  n_states, net, want_jac, node_block, node_local, jb, cb, db, ee, inv_omega):
+                  n_states, net, want_jac, node_block, node_local, jb, cb, db, ee, inv_omega,
+                  maps):
     """Net mass inflow of every node at frame ``i`` (into ``net``); Jacobian of -net/omega.
-    The branch laws are those of :mod:`gearpump.fluid.flow_laws`."""
+    The branch laws are those of :mod:`gearpump.fluid.flow_laws`; a column with a user flow
+    map (``maps``, :class:`~gearpump.fluid.flow_maps.MapTables`) takes its mapped form."""
+    o_mapped = maps.orifice_map.shape[0] > 0
+    l_mapped = maps.linear_map.shape[0] > 0
     for c in range(oa.shape[1]):
         a = oa[i, c]
         if a < 0:
@@ -81,7 +86,11 @@ def _branch_flows(i, p, law, oa, ob, ok, odpt, orr, la, lb, lg, lq, visc_alpha, 
         k = ok[i, c]
         if k <= 0.0:
             continue
-        q, dqa, dqb = opening_flow(p[a], p[b], k, odpt[i, c], orr[i, c])
+        if o_mapped and maps.orifice_map[c] >= 0:
+            q, dqa, dqb = mapped_opening_flow(p[a], p[b], k, odpt[i, c], orr[i, c], maps,
+                                              maps.orifice_map[c], maps.orifice_h[i, c])
+        else:
+            q, dqa, dqb = opening_flow(p[a], p[b], k, odpt[i, c], orr[i, c])
         _book_branch(a, b, a if p[a] - p[b] >= 0.0 else b, q, dqa, dqb, p, law, net, want_jac,
                      node_block, node_local, n_states, jb, cb, db, ee, inv_omega)
     for c in range(la.shape[1]):
@@ -89,7 +98,11 @@ def _branch_flows(i, p, law, oa, ob, ok, odpt, orr, la, lb, lg, lq, visc_alpha, 
         if a < 0:
             continue
         b = lb[i, c]
-        q, dqa, dqb = gap_flow(p[a], p[b], lg[i, c], lq[i, c], visc_alpha, p_ref)
+        if l_mapped and maps.linear_map[c] >= 0:
+            q, dqa, dqb = mapped_gap_flow(p[a], p[b], lg[i, c], lq[i, c], visc_alpha, p_ref,
+                                          maps, maps.linear_map[c], maps.linear_h[i, c])
+        else:
+            q, dqa, dqb = gap_flow(p[a], p[b], lg[i, c], lq[i, c], visc_alpha, p_ref)
         _book_branch(a, b, a if q >= 0.0 else b, q, dqa, dqb, p, law, net,
                      want_jac, node_block, node_local, n_states, jb, cb, db, ee, inv_omega)
 
@@ -97,12 +110,12 @@ def _branch_flows(i, p, law, oa, ob, ok, odpt, orr, la, lb, lg, lq, visc_alpha, 
 @njit(cache=True)
 def _residual_norm(inew, p, law, oa, ob, ok, odpt, orr, la, lb, lg, lq, visc_alpha, p_ref,
                    n_states, net, node_block, node_local, jb, cb, db, ee, inv_omega, volume,
-                   m1, m2, bdf2, step, weight):
+                   m1, m2, bdf2, step, weight, maps):
     """Euclidean norm of the residual of the new step, in pressure units (x weight)."""
     for q in range(net.shape[0]):
         net[q] = 0.0
     _branch_flows(inew, p, law, oa, ob, ok, odpt, orr, la, lb, lg, lq, visc_alpha, p_ref,
-                  n_states, net, False, node_block, node_local, jb, cb, db, ee, inv_omega)
+                  n_states, net, False, node_block, node_local, jb, cb, db, ee, inv_omega, maps)
     worst = 0.0
     for q in range(n_states):
         rho_q, _ = density(p[q], law)
@@ -126,6 +139,7 @@ class Branches(NamedTuple):
         linear_q0 : (n + 1, L) gap ends, conductances [m^3/(s Pa)] and shear flows [m^3/s];
         orifice_r : (n + 1, M) laminar resistances [Pa s/m^3] of the orifice columns (0: the
         regularised orifice with ``orifice_dpt``, > 0: the gap-orifice series law).
+    maps : :class:`~gearpump.fluid.flow_maps.MapTables` of the user flow maps (default none).
     """
 
     volume: np.ndarray
@@ -139,6 +153,7 @@ class Branches(NamedTuple):
     linear_g: np.ndarray
     linear_q0: np.ndarray
     orifice_r: np.ndarray
+    maps: MapTables = no_maps()
 
 
 class Fluid(NamedTuple):
@@ -178,7 +193,7 @@ def integrate_cycle(p, m1, m2, started, p_boundary, branches, layout, fluid, con
         inflow of each boundary node at each frame (output, kg/s).
     Returns (most Newton iterations of a step, failed steps, total Newton iterations).
     """
-    volume, jump, oa, ob, ok, odpt, la, lb, lg, lq, orr = branches
+    volume, jump, oa, ob, ok, odpt, la, lb, lg, lq, orr, maps = branches
     node_block, node_local, block_nodes, block_size, block_band, border_nodes = layout
     law, _rho_ref, visc_alpha, p_ref = fluid
     step, omega, newton_tol, max_newton, attempts, max_change = control
@@ -249,7 +264,7 @@ def integrate_cycle(p, m1, m2, started, p_boundary, branches, layout, fluid, con
                 ee[:] = 0.0
                 _branch_flows(inew, p, law, oa, ob, ok, odpt, orr, la, lb, lg, lq, visc_alpha,
                               p_ref, n_states, net, True, node_block, node_local, jb, cb, dbt, ee,
-                              inv_omega)
+                              inv_omega, maps)
                 for q in range(n_states):
                     rho_q, drho_q = density(p[q], law)
                     v = volume[inew, q]
@@ -292,7 +307,7 @@ def integrate_cycle(p, m1, m2, started, p_boundary, branches, layout, fluid, con
                     norm1 = _residual_norm(inew, p_try, law, oa, ob, ok, odpt, orr, la, lb, lg,
                                            lq, visc_alpha, p_ref, n_states, net, node_block,
                                            node_local, jb, cb, dbt, ee, inv_omega, volume, m1, m2,
-                                           bdf2, step, weight)
+                                           bdf2, step, weight, maps)
                     if norm1 < (1.0 - 1e-4 * scale) * norm0 or norm0 == 0.0:
                         break
                     scale *= 0.5
@@ -325,11 +340,11 @@ def integrate_cycle(p, m1, m2, started, p_boundary, branches, layout, fluid, con
             net[q] = 0.0
         _branch_flows(inew, p, law, oa, ob, ok, odpt, orr, la, lb, lg, lq, visc_alpha,
                       p_ref, n_states, net, False, node_block, node_local, jb, cb, dbt, ee,
-                      inv_omega)
+                      inv_omega, maps)
         for k in range(n_total - n_states):
             flow_record[inew % n, k] = net[n_states + k]
     return worst, failures, total_iterations
 
 
 
-__all__ = ["BlockLayout", "Branches", "Fluid", "StepControl", "density", "integrate_cycle"]
+__all__ = ["BlockLayout", "Branches", "Fluid", "MapTables", "StepControl", "density", "integrate_cycle"]

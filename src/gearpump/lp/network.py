@@ -37,10 +37,11 @@ drag of the tip gap is the whole :math:`\\tfrac12 b h \\omega r_a` per gear.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from gearpump.errors import ModelError
 from gearpump.fluid.flow_laws import (
     bushing_axial_conductance,
     cylinder_gap_resistance,
@@ -52,6 +53,7 @@ from gearpump.fluid.flow_laws import (
     slot_conductance,
     transition_pressure,
 )
+from gearpump.fluid.flow_maps import FlowMap, MapTables, no_maps, pack_grids
 from gearpump.geometry.gear_pair import GearPair
 from gearpump.lp.integrator import Branches
 from gearpump.lp.tables import CycleTables
@@ -98,6 +100,10 @@ class LPNetwork:
     slice_width: np.ndarray
     orifice_r: np.ndarray       # (n + 1, M) laminar resistance [Pa s/m^3]; 0: regularised orifice
     bore_nodes: tuple[int, ...] = ()   # the shaft-bore node of each gear (drain paths), or none
+    # user flow maps: per column the map index and the clearance it is read at; the kinds
+    # ("tip", "lateral", "mesh") of the maps in index order
+    maps: MapTables = field(default_factory=no_maps)
+    map_kinds: tuple[str, ...] = ()
 
     def branches(self, orifice_k: np.ndarray | None = None) -> Branches:
         """The volumes and branch tables packed for the integrator; ``orifice_k`` replaces
@@ -105,7 +111,7 @@ class LPNetwork:
         return Branches(self.volume, self.jump, self.orifice_a, self.orifice_b,
                         self.orifice_k if orifice_k is None else orifice_k, self.orifice_dpt,
                         self.linear_a, self.linear_b, self.linear_g, self.linear_q0,
-                        self.orifice_r)
+                        self.orifice_r, self.maps)
 
     def layout(self) -> BlockLayout:
         """The block-arrow layout packed for the integrator."""
@@ -155,6 +161,11 @@ class NetworkInputs:
     drain_offset: float = 0.0               # drain minus inlet pressure [Pa] (external drain)
     pressure_viscosity: float = 0.0         # Barus alpha [1/Pa] (only for drain_offset)
     drain_barus: float = 1.0                # Barus factor at the drain pressure [-]
+    # user flow maps by gap kind ("tip", "lateral", "mesh"); None or empty: the built-in laws
+    flow_maps: dict[str, FlowMap] | None = None
+
+#: the gap kinds a user flow map may correct (docs/flow-laws.md, "User flow maps")
+MAP_KINDS = ("tip", "lateral", "mesh")
 
 
 def tip_gaps(radial_clearance, eccentricity, angle_from_centre_line, gear):
@@ -211,6 +222,7 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
     ocols = []   # per column: (a (n,), b (n,), k (n,), dpt (n,), kind)
     rcols = {}   # column -> laminar resistance (n,) [Pa s/m^3] of a gap-orifice column
     lcols = []   # per column: (a, b, g, q0, kind)
+    gap_h = {}   # column -> clearance (n,) [m] a flow map is read at (tip, lateral, mesh)
     frames = np.arange(n)
     local_of = np.concatenate([np.arange(z1), np.arange(z2)])
     for sl, shift in enumerate(inp.slice_shifts):
@@ -299,6 +311,7 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
                              inp.viscosity)
         for c in range(la.shape[1]):
             rcols[len(ocols)] = np.where(sa[:, c] >= 0, r[:, c], 0.0)
+            gap_h[("o", len(ocols))] = lw[:, c]
             ocols.append((sa[:, c], sb[:, c], np.where(sa[:, c] >= 0, k[:, c], 0.0), dpt[:, c],
                           ORIFICE_KINDS.index("mesh")))
         # tip and lateral gaps: leading space a, trailing space b (gear frame: casing moves back)
@@ -315,12 +328,14 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
             g_tip = np.where(active, slot_conductance(b_l, h, np.maximum(sealed, 1e-12),
                                                       inp.viscosity), 0.0)
             q_tip = np.where(active, shear_flow(b_l, h, omega[g] * ra[g] * sealed / land), 0.0)
+            gap_h[("l", len(lcols))] = h
             lcols.append((np.full(n, ahead), np.full(n, base + q), g_tip, q_tip,
                           LINEAR_KINDS.index("tip")))
             if faces:
                 g_lat = slot_conductance(faces * (ra[g] - rf[g]), h_lat,
                                          tables.mid_thickness[g], inp.viscosity)
                 q_lat = disk_shear_flow(faces * h_lat, omega[g], ra[g], rf[g])  # faces in parallel
+                gap_h[("l", len(lcols))] = np.full(n, h_lat)
                 lcols.append((np.full(n, ahead), np.full(n, base + q), np.full(n, g_lat),
                               np.full(n, q_lat), LINEAR_KINDS.index("lateral")))
         if faces:
@@ -361,6 +376,7 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
     lq = np.stack([c[3] for c in lcols], axis=1).astype(float)
     lkind = np.array([c[4] for c in lcols], dtype=np.int64)[None, :].repeat(n, axis=0)
     la_ = np.where((lg > 0) | (lq != 0), la_, -1)
+    maps, map_kinds = _map_tables(inp, gap_h, okind[0], lkind[0], n)
     # frame n (the next cycle's frame 0) in this cycle's numbering closes the cycle
     def to_current(idx):
         idx = np.asarray(idx)
@@ -401,7 +417,37 @@ def build_network(pair: GearPair, tables: CycleTables, inp: NetworkInputs) -> LP
                      line_column=line_column, block_nodes=block_nodes, block_size=block_size,
                      block_band=block_band,
                      border_nodes=border, node_block=node_block, node_local=node_local,
-                     slice_width=np.full(ns, b_l), orifice_r=orr, bore_nodes=tuple(bores))
+                     slice_width=np.full(ns, b_l), orifice_r=orr, bore_nodes=tuple(bores),
+                     maps=maps, map_kinds=map_kinds)
+
+
+def _map_tables(inp: NetworkInputs, gap_h: dict, okind, lkind, n: int):
+    """(:class:`MapTables`, kinds) of the user flow maps: each tip, lateral and mesh column
+    gets its kind's map (if any) and its clearance at every frame, frame n = frame 0."""
+    given = {k: m for k, m in (inp.flow_maps or {}).items() if m is not None}
+    if not given:
+        return no_maps(), ()
+    unknown = sorted(set(given) - set(MAP_KINDS))
+    if unknown:
+        raise ModelError("flow_maps", ", ".join(unknown), f"kinds are {', '.join(MAP_KINDS)}")
+    kinds = tuple(k for k in MAP_KINDS if k in given)
+    index = {k: i for i, k in enumerate(kinds)}
+
+    def columns(tag, codes, names):
+        m = np.full(len(codes), -1, dtype=np.int64)
+        h = np.zeros((n + 1, len(codes)))
+        for c, code in enumerate(codes):
+            kind = names[code]
+            if kind in index and (tag, c) in gap_h:
+                m[c] = index[kind]
+                h[:n, c] = gap_h[(tag, c)]
+                h[n, c] = h[0, c]
+        return m, h
+
+    om, oh = columns("o", okind, ORIFICE_KINDS)
+    lm, lh = columns("l", lkind, LINEAR_KINDS)
+    hh, pp, ff, size = pack_grids(given[k] for k in kinds)
+    return MapTables(lm, lh, om, oh, hh, pp, ff, size), kinds
 
 
 def bore_volume(bearing, shaft_radius: float, root_radius: float, lateral_clearance: float):

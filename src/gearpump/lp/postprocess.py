@@ -25,14 +25,19 @@ def branch_flows(sol):
     valid = oa >= 0
     pa = p_all[rows, np.where(valid, oa, 0)]
     pb = p_all[rows, np.where(valid, ob, 0)]
+    maps = net.maps
+    o_map = dict(maps=maps, map_index=maps.orifice_map[None, :], clearance=maps.orifice_h[:n]) \
+        if maps.orifice_map.size else {}
+    l_map = dict(maps=maps, map_index=maps.linear_map[None, :], clearance=maps.linear_h[:n]) \
+        if maps.linear_map.size else {}
     q_or = opening_flows(pa, pb, sol.orifice_k[:n], net.orifice_dpt[:n], net.orifice_r[:n],
-                         valid)
+                         valid, **o_map)
     la, lb = net.linear_a[:n], net.linear_b[:n]
     lvalid = la >= 0
     pa = p_all[rows, np.where(lvalid, la, 0)]
     pb = p_all[rows, np.where(lvalid, lb, 0)]
     q_lin = gap_flows(pa, pb, net.linear_g[:n], net.linear_q0[:n], sol.oil.pressure_viscosity,
-                      sol.oil.reference_pressure, lvalid)
+                      sol.oil.reference_pressure, lvalid, **l_map)
     return q_or, q_lin
 
 

@@ -43,6 +43,11 @@ from gearpump.lp.solver import (  # re-exported: the names this module had befor
     solve_periodic,
 )
 from gearpump.lp.tables import CycleTables, cycle_frames
+from gearpump.studies.flow_maps import (
+    check_map_clearances,
+    check_map_pressures,
+    network_flow_maps,
+)
 from gearpump.studies.inputs import PUMP_KEYS, edge_keys, gear_pair, table_inputs
 
 #: default outlet-chamber and line volumes, in displacements per revolution [-]
@@ -232,8 +237,9 @@ def lp_problem(pump: PumpInput, tables: CycleTables | None = None, use_cache: bo
         load_area=load_area, cd_port=cd.port, cd_groove=cd.groove, cd_mesh=cd.mesh,
         cd_line=cd.line, cd_load=cd.load, transition_reynolds=lp.transition_reynolds,
         density=oil.density, viscosity=oil.viscosity, eccentricity=eccentricity,
-        **drain_inputs(pump, oil))
+        flow_maps=network_flow_maps(pump), **drain_inputs(pump, oil))
     net = build_network(pair, tables, inputs)
+    check_map_clearances(net, pump)
     return LPProblem(network=net, tables=tables, oil=oil,
                      initial_pressures=_initial_pressures(net, tables, pump), speed=omega,
                      displacement=disp, inlet_pressure=op.inlet_pressure,
@@ -264,9 +270,11 @@ def solve_lp(pump: PumpInput, progress: bool = False, tables: CycleTables | None
             update={"angular_step": step})})
         return lp_problem(coarse, use_cache=use_cache, progress=progress, workers=workers)
 
-    return solve_periodic(build, settings, pump.gears.teeth[0], initial=initial,
-                          initial_load=initial_load,
-                          sequencing=sequencing and tables is None, progress=progress)
+    sol = solve_periodic(build, settings, pump.gears.teeth[0], initial=initial,
+                         initial_load=initial_load,
+                         sequencing=sequencing and tables is None, progress=progress)
+    check_map_pressures(sol, pump)
+    return sol
 
 
 @edge_keys(PUMP_KEYS)
