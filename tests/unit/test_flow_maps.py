@@ -99,7 +99,7 @@ def test_slope_is_the_derivative_of_the_interpolation():
         up = map_factors(fm, h, p + step)
         down = map_factors(fm, h, p - step)
         slope = map_factor(t.clearance, t.pressure, t.factor, t.size, 0, h, p)[1]
-        assert slope == pytest.approx((up - down) / (2 * step), rel=1e-9)
+        assert slope == pytest.approx((up - down) / (2 * step), rel=1e-9, abs=0)
         assert slope != 0.0
 
 
@@ -113,7 +113,7 @@ def test_factor_multiplies_the_poiseuille_term_only():
     for pa, pb in ((30e5, 1e5), (1e5, 20e5), (7e5, 6.9e5)):
         q_map = mapped_gap_flow(pa, pb, g, q0, alpha, p_ref, t, 0, 20e-6)[0]
         q = gap_flow(pa, pb, g, q0, alpha, p_ref)[0]
-        assert q_map - q0 == pytest.approx(2.0 * (q - q0), rel=1e-13)
+        assert q_map - q0 == pytest.approx(2.0 * (q - q0), rel=1e-13, abs=0)
     assert mapped_gap_flow(5e5, 5e5, g, q0, alpha, p_ref, t, 0, 20e-6)[0] == q0
 
 
@@ -124,8 +124,8 @@ def test_factor_on_the_discharge_coefficient_of_the_gap_orifice_law():
     k, r = 2e-8, 3e9
     for dp in (1e3, 2e5, -8e6):
         q = mapped_opening_flow(dp, 0.0, k, 0.0, r, t, 0, 30e-6)[0]
-        assert r * q + q * abs(q) / (0.5 * k) ** 2 == pytest.approx(dp, rel=1e-12)
-        assert q == pytest.approx(gap_orifice_flow(dp, 0.0, 0.5 * k, r)[0], rel=1e-14)
+        assert r * q + q * abs(q) / (0.5 * k) ** 2 == pytest.approx(dp, rel=1e-12, abs=0)
+        assert q == pytest.approx(gap_orifice_flow(dp, 0.0, 0.5 * k, r)[0], rel=1e-14, abs=0)
 
 
 @pytest.mark.parametrize("alpha", [0.0, 2e-8])
@@ -138,8 +138,8 @@ def test_mapped_gap_flow_derivatives_against_central_differences(alpha):
         e = 1.0
         fa = [mapped_gap_flow(pa + s, pb, g, q0, alpha, p_ref, t, 0, h)[0] for s in (e, -e)]
         fb = [mapped_gap_flow(pa, pb + s, g, q0, alpha, p_ref, t, 0, h)[0] for s in (e, -e)]
-        assert dqa == pytest.approx((fa[0] - fa[1]) / (2 * e), rel=1e-6)
-        assert dqb == pytest.approx((fb[0] - fb[1]) / (2 * e), rel=1e-6)
+        assert dqa == pytest.approx((fa[0] - fa[1]) / (2 * e), rel=1e-6, abs=0)
+        assert dqb == pytest.approx((fb[0] - fb[1]) / (2 * e), rel=1e-6, abs=0)
 
 
 def test_mapped_opening_flow_derivatives_against_central_differences():
@@ -151,8 +151,8 @@ def test_mapped_opening_flow_derivatives_against_central_differences():
         e = 1.0
         fa = [mapped_opening_flow(pa + s, pb, k, 0.0, r, t, 0, h)[0] for s in (e, -e)]
         fb = [mapped_opening_flow(pa, pb + s, k, 0.0, r, t, 0, h)[0] for s in (e, -e)]
-        assert dqa == pytest.approx((fa[0] - fa[1]) / (2 * e), rel=1e-6)
-        assert dqb == pytest.approx((fb[0] - fb[1]) / (2 * e), rel=1e-6)
+        assert dqa == pytest.approx((fa[0] - fa[1]) / (2 * e), rel=1e-6, abs=0)
+        assert dqb == pytest.approx((fb[0] - fb[1]) / (2 * e), rel=1e-6, abs=0)
 
 
 # --- the edge: reading and refusing --------------------------------------------------------------
@@ -166,7 +166,7 @@ def test_a_map_is_read_in_any_row_order_with_units(tmp_path):
     table = read_flow_map(write_map(tmp_path, rows[::-1]), KEY, "tip")
     assert np.allclose(table.clearance, [10e-6, 20e-6, 40e-6], rtol=1e-14)
     assert np.allclose(table.pressure_drop, [0.5e5, 1e5, 5e5], rtol=1e-14)
-    assert table.values[2, 1] == pytest.approx(1.0 + 0.4 + 0.1, rel=1e-14)
+    assert table.values[2, 1] == pytest.approx(1.0 + 0.4 + 0.1, rel=1e-14, abs=0)
 
 
 @pytest.mark.parametrize("rows, header, value, rule", [
@@ -208,8 +208,8 @@ def test_a_flow_column_gives_the_flow_over_the_poiseuille_flow(tmp_path):
     path = write_map(tmp_path, rows, "clearance [um],delta_p [bar],flow [m^3/s/m],length [mm],"
                      "viscosity [mPa*s]")
     table = read_flow_map(path, KEY, "tip")
-    assert table.length == pytest.approx(length, rel=1e-14)
-    assert table.viscosity == pytest.approx(mu, rel=1e-14)
+    assert table.length == pytest.approx(length, rel=1e-14, abs=0)
+    assert table.viscosity == pytest.approx(mu, rel=1e-14, abs=0)
     assert np.allclose(map_factor_of(table, "tip", 0.6), 2.0, rtol=1e-12, atol=0)
 
 
@@ -245,7 +245,7 @@ def test_the_example_factors_solve_the_slot_with_entrance_and_exit_losses():
         for j, dp in enumerate(table.pressure_drop):
             q = table.values[i, j] * dp / r
             implicit = r * q + mod.LOSS * mod.DENSITY / 2 * (q / h) ** 2
-            assert implicit == pytest.approx(dp, rel=1e-7)
+            assert implicit == pytest.approx(dp, rel=1e-7, abs=0)
     assert table.values[0].min() > 0.9999
     assert 0.0 < table.values.min() < 0.5
     assert math.isclose(table.clearance[0], 5e-6) and math.isclose(table.pressure_drop[-1], 1e6)

@@ -96,7 +96,7 @@ def test_tip_factor_two_doubles_the_tip_poiseuille_entry_of_the_budget(maps_dir)
     b2 = leakage_budget(dataclasses.replace(base, network=net2),
                         dataclasses.replace(zero, network=net2z))
     assert b1["tip_poiseuille"] > 0.0
-    assert b2["tip_poiseuille"] == pytest.approx(2.0 * b1["tip_poiseuille"], rel=0.01)
+    assert b2["tip_poiseuille"] == pytest.approx(2.0 * b1["tip_poiseuille"], rel=0.01, abs=0)
     assert b2["tip_drag"] == pytest.approx(b1["tip_drag"], abs=1e-15)
 
 
