@@ -249,3 +249,15 @@ def test_the_example_factors_solve_the_slot_with_entrance_and_exit_losses():
     assert table.values[0].min() > 0.9999
     assert 0.0 < table.values.min() < 0.5
     assert math.isclose(table.clearance[0], 5e-6) and math.isclose(table.pressure_drop[-1], 1e6)
+
+
+def test_the_core_map_refuses_a_bad_grid_with_a_field_named_at_the_edge():
+    from gearpump.errors import ModelError
+    from gearpump.studies.inputs import PUMP_KEYS
+
+    with pytest.raises(ModelError) as err:
+        FlowMap(np.array([2e-5, 1e-5]), np.array([0.0, 1e5]), np.ones((2, 2)))
+    assert PUMP_KEYS[err.value.field] == "lp.flow_maps"
+    with pytest.raises(ModelError) as err:
+        FlowMap(np.array([1e-5, 2e-5]), np.array([0.0, 1e5]), np.array([[1.0, 0.0], [1, 1]]))
+    assert err.value.field == "flow_map_factor"

@@ -49,12 +49,12 @@ class FlowMap:
         h = np.asarray(self.clearance, dtype=float)
         p = np.asarray(self.pressure_drop, dtype=float)
         f = np.asarray(self.factor, dtype=float)
-        for name, x in (("clearance", h), ("pressure_drop", p)):
+        for name, x in (("flow_map_clearance", h), ("flow_map_pressure_drop", p)):
             if x.ndim != 1 or x.size < 2 or not np.all(np.diff(x) > 0) or x[0] < 0:
                 raise ModelError(name, str(x), "must be at least 2 values, >= 0, strictly "
                                  "increasing")
         if f.shape != (h.size, p.size) or not np.all(np.isfinite(f)) or not np.all(f > 0):
-            raise ModelError("factor", str(f.shape), f"must be ({h.size}, {p.size}) finite "
+            raise ModelError("flow_map_factor", str(f.shape), f"must be ({h.size}, {p.size}) finite "
                              "values > 0")
         object.__setattr__(self, "clearance", h)
         object.__setattr__(self, "pressure_drop", p)

@@ -58,6 +58,8 @@ PUMP_KEYS: dict[str, str] = {
     "newton_tolerance": "lp.newton_tolerance",
     "load_orifice_area": "lp.load_orifice_area",
     "bearing_radial_clearance": "bearings.radial_clearance",
+    **{f: "lp.flow_maps" for f in ("flow_maps", "flow_map_clearance", "flow_map_pressure_drop",
+                                   "flow_map_factor")},
 }
 
 #: names the CLI adds: the run budget is its --max-time
