@@ -16,11 +16,22 @@ import os
 import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 
-from fuzz.harness import run_case
+from fuzz.harness import run_argv, run_case
 from fuzz.strategies import ISSUE_9_CASES, ROOT, any_case
 
 #: draws per subcommand in CI (LP and dynamics cost seconds per draw, the others ~0.1 s)
 EXAMPLES = {"check": 40, "geometry": 20, "modal": 30, "bearing": 40, "dynamics": 16, "lp": 8}
+
+
+#: one in-range run per compiled subcommand, untimed, before its campaign: on a fresh clone
+#: the first run compiles the numba kernels (tens of seconds on a loaded 2-core machine),
+#: which --max-time does not budget (docs/fuzzing.md, "What --max-time covers")
+WARM_UP = {
+    "dynamics": ["dynamics", "examples/ch2_table1.toml", "--speeds", "3000", "--pressures",
+                 "20bar", "--json"],
+    "modal": ["modal", "examples/ch2_table1.toml", "--json"],
+    "lp": ["lp", "examples/ch3_table6.toml", "--set", 'kinematics.angular_step="2 deg"', "--json"],
+}
 
 
 @pytest.fixture(scope="module")
@@ -28,11 +39,19 @@ def shared_cache(tmp_path_factory):
     return str(tmp_path_factory.mktemp("lp-cache"))
 
 
+def warm_up(command: str) -> None:
+    """Run the subcommand's warm-up case once, untimed; it must succeed (exit 0)."""
+    if command in WARM_UP:
+        code, _, err, _, exc, _ = run_argv(WARM_UP[command], 600.0)
+        assert code == 0 and exc is None, f"warm-up of {command} failed: {exc or err}"
+
+
 @pytest.mark.parametrize("command", list(EXAMPLES))
 def test_every_run_ends_in_a_checked_result_or_a_clean_refusal(command, shared_cache, tmp_path,
                                                               monkeypatch):
     monkeypatch.setenv("GEARPUMP_CACHE", shared_cache)
     monkeypatch.chdir(ROOT)            # the cases name examples/*.toml relative to the root
+    warm_up(command)
     failures = [outcome for outcome in map(run_case, ISSUE_9_CASES[command]) if outcome.failed]
 
     @settings(max_examples=EXAMPLES[command], derandomize=True, database=None, deadline=None,
