@@ -192,10 +192,73 @@ def table6(cache):
     return pump, gp.run_lp(pump)
 
 
+def _enthalpy(sol):
+    """h(p) = int_{p_in}^p dp'/rho(p') [J/kg] of the solver's density law, by the trapezoid
+    rule on a fine grid (the specific enthalpy of a barotropic oil)."""
+    from gearpump.fluid.density_kernel import density
+
+    lo = min(float(sol.pressures.min()), sol.inlet_pressure) - 1.0
+    hi = max(float(sol.pressures.max()), sol.outlet_pressure) + 1.0
+    grid = np.linspace(lo, hi, 20001)
+    inv = np.array([1.0 / density(p, sol.oil.law)[0] for p in grid])
+    h = np.concatenate([[0.0], np.cumsum(0.5 * (inv[1:] + inv[:-1]) * np.diff(grid))])
+    h -= np.interp(sol.inlet_pressure, grid, h)
+    return lambda p: np.interp(p, grid, h)
+
+
+def _division_work(lp, d=1e-6):
+    """Mean power [W] of the CV pressures on the moving mesh throats, sum of
+    sigma_l (p_a - p_b): sigma_l = int U.n ds the area a throat line sweeps per second into
+    its b side, from the throat geometry itself (the shortest lines between facing teeth of
+    gearpump.lp.mesh_cells, differenced over +-d rad), not from the CV tables."""
+    from gearpump.kinematics.analysis import with_minimum_backlash
+    from gearpump.kinematics.mesh_frame import build_templates
+    from gearpump.lp.mesh_cells import _throat_lines, adjacent_tooth_pairs
+    from gearpump.studies.geometry import gear_pair_from_input
+    from gearpump.studies.inputs import table_inputs
+
+    sol, tab = lp.solution, lp.solution.tables
+    assert sol.network.n_slices == 1
+    pair = with_minimum_backlash(gear_pair_from_input(lp.pump.gears))
+    tpl = build_templates(pair, flank_points=table_inputs(lp.pump).flank_points)
+
+    def lines(t):
+        return {(k, j): c for k, j, w, c in _throat_lines(tpl, t, adjacent_tooth_pairs(tpl, t))
+                if w > 2 * tpl.seal_radius}
+
+    power = np.zeros(tab.n_steps)
+    for i in range(tab.n_steps):
+        t = i * tab.step
+        now, before, after = lines(t), lines(t - d), lines(t + d)
+        for key, c in now.items():
+            width = float(np.hypot(*(c[1] - c[0])))
+            col = np.flatnonzero((tab.link_kind[i] == 0) & (tab.link_a[i] >= 0)
+                                 & (np.abs(tab.link_width[i] - width) <= 1e-12 * width))
+            if len(col) != 1 or key not in before or key not in after:
+                continue          # a cut with one CV on both sides, or one just opening
+            a, b = tab.link_a[i, col[0]], tab.link_b[i, col[0]]
+            along = (c[1] - c[0]) / width
+            normal = np.array([-along[1], along[0]])          # points to the a side
+            speed = ((after[key] - before[key]) / (2 * d)).mean(axis=0)   # [m/rad]
+            sigma = width * float(speed @ normal) * sol.network.slice_width[0] * sol.speed
+            power[i] += sigma * (sol.pressures[i, a] - sol.pressures[i, b])
+    return float(power.mean())
+
+
 def _power_terms(lp):
     """Hydraulic power out and every dissipation of the LP point, from the branch flows
-    (not from the torques): orifice throttling, the Poiseuille part of the gap flows, the
-    Couette shear of tip lands and faces, the bearings' friction power [W]."""
+    (not from the torques), in the terms of the exact energy identity of the network
+    (docs/torque.md, "Energy balance: the exact identity") [W]:
+
+    - ``hydraulic``: the enthalpy flux into the circuit, mean of mdot_line (h(p_o) - h(p_in));
+      ``hydraulic_iso``: Q_e (p_out - p_in), the ISO 4409 figure;
+    - ``throttling``: mdot (h_a - h_b) over the orifices inside the pump (ports, grooves,
+      mesh), less ``division``, the work of the pressures on the moving throat lines;
+    - ``poiseuille``: mdot (h_a - h_b) of the gap branches less the drag flows' pressure work
+      q0 (p_a - p_b), which the moving walls do (the Poiseuille shares of the torques);
+    - ``couette``: mu U^2/h over the tip lands under the bore and both faces of each gear;
+    - ``bearings``: the bearings' friction power."""
+    from gearpump.fluid.density_kernel import density
     from gearpump.lp.network import ORIFICE_KINDS
     from gearpump.lp.postprocess import branch_flows
     from gearpump.studies.efficiency import torque_inputs
@@ -207,15 +270,21 @@ def _power_terms(lp):
     end = sol.inlet_pressure if net.line_node >= 0 else sol.outlet_pressure
     p_all = np.concatenate([sol.pressures, np.tile([sol.inlet_pressure, end], (n, 1))], axis=1)
     rows = np.arange(n)[:, None]
+    h = _enthalpy(sol)
+    rho = np.vectorize(lambda p: density(p, sol.oil.law)[0])
 
-    def dp(a, b):
+    def ends(a, b):
         ok = a >= 0
-        return np.where(ok, p_all[rows, np.where(ok, a, 0)] - p_all[rows, np.where(ok, b, 0)], 0.0)
+        return ok, p_all[rows, np.where(ok, a, 0)], p_all[rows, np.where(ok, b, 0)]
 
+    ok, pa, pb = ends(net.orifice_a[:n], net.orifice_b[:n])
+    m_or = np.where(ok, rho(np.maximum(pa, pb)) * q_or, 0.0)        # [kg/s], a -> b
+    work_or = (m_or * (h(pa) - h(pb))).mean(axis=0)
     outside = np.isin(net.orifice_kind[0], [ORIFICE_KINDS.index("line"), ORIFICE_KINDS.index("load")])
-    d_or = q_or * dp(net.orifice_a[:n], net.orifice_b[:n])
-    q0 = np.where(net.linear_a[:n] >= 0, net.linear_q0[:n], 0.0)
-    poiseuille = float(((q_lin - q0) * dp(net.linear_a[:n], net.linear_b[:n])).sum(axis=1).mean())
+    ok, pa, pb = ends(net.linear_a[:n], net.linear_b[:n])
+    m_lin = np.where(ok, rho(np.where(q_lin >= 0, pa, pb)) * q_lin, 0.0)
+    drag_work = float((np.where(ok, net.linear_q0[:n], 0.0) * (pa - pb)).sum(axis=1).mean())
+    poiseuille = float((m_lin * (h(pa) - h(pb))).mean(axis=0).sum()) - drag_work
     pair = gear_pair_from_input(pump.gears)
     ti = torque_inputs(pump, sol, pair)
     z1, z2 = pair.teeth
@@ -249,14 +318,23 @@ def _power_terms(lp):
                + 0.5 * eps * brg.radial_clearance * load * math.sin(phi))
         bearings += 2 * one * w[g]
     s = lp.summary()
-    hydraulic = s["mean_outlet_flow_m3_s"] * (sol.outlet_pressure - sol.inlet_pressure)
-    return {"hydraulic": hydraulic, "throttling": float(d_or[:, ~outside].sum(axis=1).mean()),
+    division = _division_work(lp)
+    p_o = sol.pressures[:, net.outlet_node]
+    return {"hydraulic": float((m_or[:, net.line_column] * h(p_o)).mean()),
+            "hydraulic_iso": s["mean_outlet_flow_m3_s"] * (sol.outlet_pressure - sol.inlet_pressure),
+            "throttling": float(work_or[~outside].sum()) - division, "division": division,
             "poiseuille": poiseuille, "couette": couette, "bearings": bearings, "omega": w}
 
 
-#: the LP network's own energy residual (docs/torque.md, "Energy closure"): 2.7e-3 of the
-#: shaft power at this point, the same at 0.5, 0.25 and 0.1 deg
-ENERGY_CLOSURE = 5e-3
+#: shaft power = hydraulic power + every dissipation, to this fraction of the shaft power
+#: (docs/torque.md, "Energy balance: the exact identity": measured -4.6e-4 at this point,
+#: -8.7e-4 at 10 bar, -2.1e-4 at 100 bar)
+ENERGY_CLOSURE = 1e-3
+
+#: the same for the industrial pair with z = 12/14 at 1 deg, where the V_var hand-over of
+#: the CV tables is not resolved into smooth and jump parts (docs/torque.md: +3.1e-3 here,
+#: -5.7e-3 at 0.5 deg); the bound this test had before the identity, not loosened
+UNEQUAL_GEARS_CLOSURE = 1e-2
 
 
 def _closure(lp) -> float:
@@ -276,13 +354,22 @@ def test_energy_closes(table6):
     assert abs(_closure(lp)) <= ENERGY_CLOSURE
 
 
+@pytest.mark.parametrize("gauge_bar", [10.0, 100.0])
+def test_energy_closes_over_pressure(cache, gauge_bar):
+    """The identity at 10 and 100 bar: the compressible terms (h against p/rho) grow with the
+    pressure, the throat work does not."""
+    pump = gp.load_pump(LP_PUMP, ['kinematics.angular_step="0.5 deg"',
+                                  f'operating.outlet_pressure="{gauge_bar + 1.01325} bar"'])
+    assert abs(_closure(gp.run_lp(pump))) <= ENERGY_CLOSURE
+
+
 def test_energy_closes_with_unequal_gears(cache):
     """z = 12/14: the driven gear's torques reach the shaft through the gear ratio (a ratio
-    inverted moves the balance by 15 %; the network's own residual here is 4.6e-3)."""
+    inverted moves the balance by 15 %; the V_var residual here is +3.1e-3)."""
     pump = gp.load_pump(INDUSTRIAL, ['kinematics.angular_step="1 deg"', "gears.teeth=[12, 14]",
                                      'operating.outlet_pressure="51.01325 bar"'])
     lp = gp.run_lp(pump)
-    assert abs(_closure(lp)) <= 2 * ENERGY_CLOSURE
+    assert abs(_closure(lp)) <= UNEQUAL_GEARS_CLOSURE
     s = lp.summary()
     assert sum(s["torque_budget_nm"].values()) == pytest.approx(s["shaft_torque_nm"], rel=1e-12)
     lp.pump = pump.replace({"losses.mesh_friction_coefficient": 0.05})
