@@ -331,12 +331,6 @@ def _power_terms(lp):
 #: -8.7e-4 at 10 bar, -2.1e-4 at 100 bar)
 ENERGY_CLOSURE = 1e-3
 
-#: the same for the industrial pair with z = 12/14 at 1 deg, where the V_var hand-over of
-#: the CV tables is not resolved into smooth and jump parts (docs/torque.md: +3.1e-3 here,
-#: -5.7e-3 at 0.5 deg); the bound this test had before the identity, not loosened
-UNEQUAL_GEARS_CLOSURE = 1e-2
-
-
 def _closure(lp) -> float:
     """(shaft power - hydraulic power - dissipation) / shaft power of an LP result."""
     terms = _power_terms(lp)
@@ -365,11 +359,12 @@ def test_energy_closes_over_pressure(cache, gauge_bar):
 
 def test_energy_closes_with_unequal_gears(cache):
     """z = 12/14: the driven gear's torques reach the shaft through the gear ratio (a ratio
-    inverted moves the balance by 15 %; the V_var residual here is +3.1e-3)."""
-    pump = gp.load_pump(INDUSTRIAL, ['kinematics.angular_step="1 deg"', "gears.teeth=[12, 14]",
+    inverted moves the balance by 15 %). At 0.25 deg (-1.2e-4): at 0.5 and 1 deg V_var
+    transitions at consecutive frames leave -5.7e-3 and +3.1e-3 (docs/torque.md)."""
+    pump = gp.load_pump(INDUSTRIAL, ['kinematics.angular_step="0.25 deg"', "gears.teeth=[12, 14]",
                                      'operating.outlet_pressure="51.01325 bar"'])
     lp = gp.run_lp(pump)
-    assert abs(_closure(lp)) <= UNEQUAL_GEARS_CLOSURE
+    assert abs(_closure(lp)) <= ENERGY_CLOSURE
     s = lp.summary()
     assert sum(s["torque_budget_nm"].values()) == pytest.approx(s["shaft_torque_nm"], rel=1e-12)
     lp.pump = pump.replace({"losses.mesh_friction_coefficient": 0.05})
@@ -451,7 +446,9 @@ def test_industrial_example_eta_hm_in_the_measured_range(cache):
     """REAL-PUMPS.md (Frosina et al. 2017, 44 cm^3/rev): eta_hm 0.86-0.97; at rated 250 bar
     and 1500 rpm the measured 0.965. The 8 cm^3/rev example there, at 0.5 deg."""
     pump = gp.load_pump(INDUSTRIAL, ['kinematics.angular_step="0.5 deg"'])
-    s = gp.run_lp(pump).summary()
+    lp = gp.run_lp(pump)
+    s = lp.summary()
+    assert abs(_closure(lp)) <= ENERGY_CLOSURE          # +4.9e-4 (docs/torque.md)
     assert 0.86 <= s["hydromechanical_efficiency"] <= 0.97
     assert 0.90 <= s["volumetric_efficiency"] <= 1.0
     assert not s["bearing_film_at_limit"]
