@@ -23,7 +23,7 @@ PACKAGE = Path(__file__).resolve().parents[2] / "src" / "gearpump"
 LAYERS = (
     ("foundation", ("_version", "errors", "budget", "atomic_files", "jit_cache", "parallel")),
     ("numerics", ("numerics",)),
-    ("config", ("config",)),
+    ("config", ("config", "campaign")),
     ("geometry", ("geometry",)),
     ("kinematics", ("kinematics",)),
     ("physics", ("fluid", "bearings", "loads", "dynamics", "lp")),
