@@ -4,8 +4,8 @@
 whose :meth:`~SignalFile.blocks` yields the asked columns in blocks of ``block_size`` samples,
 as float64 in FILE units (the manifest's ``scale`` is applied by the caller). A file is never
 loaded whole, with one exception: a UFF file is read one channel (data set 58) at a time,
-since pyuff reads a data set whole, so the asked columns of a UFF file are in memory together
-while they are streamed.
+since pyuff reads a data set whole (and scans the whole file once when it opens it), so the
+asked columns of a UFF file are in memory together while they are streamed.
 
 What each format gives:
 
@@ -327,7 +327,10 @@ class _Hdf5File(SignalFile):
         if self._columns is not None:
             return np.stack([self._columns[c][start:stop] for c in columns], axis=1)
         wanted = sorted(set(columns))
-        data = self._matrix[start:stop, wanted]
+        if wanted[-1] - wanted[0] + 1 == len(wanted):   # a contiguous slice reads fastest
+            data = self._matrix[start:stop, wanted[0]:wanted[-1] + 1]
+        else:
+            data = self._matrix[start:stop, wanted]
         return data[:, [wanted.index(c) for c in columns]]
 
     def close(self):
