@@ -236,6 +236,9 @@ def test_columns_out_of_range(written):
         assert caught.value.key == "channels.hyd.column" and caught.value.value == 3
         assert "3 columns" in caught.value.rule
     assert "no column 3" in _refusal(paths[".tdms"], columns=(0, 3)).rule
+    with open_signal(paths[".wav"], None, KEY) as sig:  # refused when asked, before reading
+        with pytest.raises(InputError, match="no column 7"):
+            sig.blocks([7], 10)
 
 
 def test_the_rate_must_exist_and_agree(written, tmp_path):

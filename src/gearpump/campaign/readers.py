@@ -119,16 +119,19 @@ class SignalFile:
         block_size : int
             Samples per block [-], >= 1; the last block may be shorter.
 
-        Yields
-        ------
-        numpy.ndarray
+        Returns
+        -------
+        iterator of numpy.ndarray
             ``(m, len(columns))`` float64 in file units; ``m = block_size`` except for the
-            last block. A non-finite sample is refused when its block is read.
+            last block. The columns are checked now; a non-finite sample is refused when
+            its block is read.
         """
         columns = self._check_block_columns(columns)
         if isinstance(block_size, bool) or int(block_size) != block_size or block_size < 1:
             raise ValueError(f"block_size: expected a whole number >= 1; got {block_size!r}")
-        block_size = int(block_size)
+        return self._checked_blocks(columns, int(block_size))
+
+    def _checked_blocks(self, columns: list[int], block_size: int) -> Iterator[np.ndarray]:
         start = 0
         for block in self._raw_blocks(columns, block_size):
             count = block.shape[0]
