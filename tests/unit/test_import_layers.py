@@ -22,7 +22,7 @@ PACKAGE = Path(__file__).resolve().parents[2] / "src" / "gearpump"
 #: lowest first; a module may import modules of its own layer or of a lower one
 LAYERS = (
     ("foundation", ("_version", "errors", "budget", "atomic_files", "jit_cache", "parallel")),
-    ("numerics", ("numerics",)),
+    ("numerics", ("numerics", "signals")),
     ("config", ("config",)),
     ("geometry", ("geometry",)),
     ("kinematics", ("kinematics",)),
