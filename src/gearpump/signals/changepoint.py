@@ -37,7 +37,7 @@ from gearpump.signals import SignalError
 
 GOLDEN = 0.5 * (np.sqrt(5.0) - 1.0)
 #: chance that one of the points of pure Gaussian noise is flagged as an outlier [-]
-OUTLIER_LEVEL = 0.01
+OUTLIER_LEVEL = 0.001
 
 
 @dataclass(frozen=True)
