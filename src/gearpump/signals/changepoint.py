@@ -181,7 +181,7 @@ def _interval(design, grid_rss, f, join, threshold):
 
 
 def two_segment_fit(x, y, min_side: int = 3, alpha: float = 0.05, robust: bool = True, *,
-                    grid_points: int = 401, n_null: int = 999, seed: int = 0) -> ChangePoint:
+                    grid_points: int = 401, n_null: int = 4999, seed: int = 0) -> ChangePoint:
     r"""Fit a continuous two-segment line and test it against a straight line.
 
     Parameters
