@@ -7,12 +7,25 @@ the fast kurtogram (:mod:`.kurtogram`) and the two-segment change-point fit
 Nothing here knows what a pump is: the layer test allows numpy, scipy and the foundation only.
 """
 
-from gearpump.errors import DomainError
+from gearpump.signals._blocks import SignalError
+from gearpump.signals.bandpass import (
+    MomentAccumulator,
+    ZeroPhaseBandFilter,
+    design_band,
+    impulse_margin,
+)
+from gearpump.signals.changepoint import ChangePoint, two_segment_fit
+from gearpump.signals.envelope import EnvelopeSpectrum
+from gearpump.signals.kurtogram import (
+    Kurtogram,
+    direct_kurtogram,
+    fast_kurtogram,
+    spectral_kurtosis,
+)
+from gearpump.signals.spectra import WelchAccumulator, band_power
 
-
-class SignalError(DomainError):
-    """A signal-processing routine refuses its arguments (a band outside (0, Nyquist), a
-    segment longer than the data, too few points for a fit); ``field`` names the argument."""
-
-
-__all__ = ["SignalError"]
+__all__ = [
+    "ChangePoint", "EnvelopeSpectrum", "Kurtogram", "MomentAccumulator", "SignalError",
+    "WelchAccumulator", "ZeroPhaseBandFilter", "band_power", "design_band", "direct_kurtogram",
+    "fast_kurtogram", "impulse_margin", "spectral_kurtosis", "two_segment_fit",
+]

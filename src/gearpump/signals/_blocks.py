@@ -9,7 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from gearpump.signals import SignalError
+from gearpump.errors import DomainError
+
+
+class SignalError(DomainError):
+    """A signal-processing routine refuses its arguments (a band outside (0, Nyquist), a
+    segment longer than the data, too few points for a fit); ``field`` names the argument."""
 
 
 def as_block(block) -> np.ndarray:

@@ -15,8 +15,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.signal
 
-from gearpump.signals import SignalError
-from gearpump.signals._blocks import as_block, positive
+from gearpump.signals._blocks import SignalError, as_block, positive
 
 #: the impulse response is cut where it stays below this fraction of its peak
 DECAY = 1e-12
@@ -42,7 +41,7 @@ def design_band(sample_rate: float, low: float, high: float, order: int = 4) -> 
     Returns
     -------
     ndarray
-        Second-order sections, shape ``(n, 6)``, for :func:`scipy.signal.sosfilt`.
+        Second-order sections [-], shape ``(n, 6)``, for :func:`scipy.signal.sosfilt`.
     """
     fs = positive("sample_rate", sample_rate)
     nyquist = 0.5 * fs
@@ -70,7 +69,7 @@ def impulse_margin(sos: np.ndarray, decay: float = DECAY) -> int:
     Parameters
     ----------
     sos : ndarray
-        Second-order sections, shape ``(n, 6)``.
+        Second-order sections [-], shape ``(n, 6)``.
     decay : float
         Fraction of the peak magnitude [-].
 
@@ -111,7 +110,7 @@ class ZeroPhaseBandFilter:
     Parameters
     ----------
     sos : ndarray
-        Second-order sections (:func:`design_band`).
+        Second-order sections [-] (:func:`design_band`).
     margin : int or None
         Overlap on each side [samples]; ``None`` takes :func:`impulse_margin` of ``sos``.
     """

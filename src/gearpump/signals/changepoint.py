@@ -33,7 +33,7 @@ import numpy as np
 import scipy.optimize
 import scipy.stats
 
-from gearpump.signals import SignalError
+from gearpump.signals._blocks import SignalError
 
 GOLDEN = 0.5 * (np.sqrt(5.0) - 1.0)
 #: chance that one of the points of pure Gaussian noise is flagged as an outlier [-]
@@ -223,6 +223,11 @@ def two_segment_fit(x, y, min_side: int = 3, alpha: float = 0.05, robust: bool =
         raise SignalError("min_side", min_side, "must be an integer >= 2")
     if not 0.0 < alpha < 1.0:
         raise SignalError("alpha", alpha, "must lie in (0, 1)")
+    if int(grid_points) != grid_points or grid_points < 1:
+        raise SignalError("grid_points", grid_points, "must be an integer >= 1")
+    if int(n_null) != n_null or n_null < 19:
+        raise SignalError("n_null", n_null, "must be an integer >= 19 (a p-value below 0.05)")
+    grid_points = int(grid_points)
     least = max(2 * int(min_side) + 1, 6)
     if x.size < least:
         raise SignalError("x", f"{x.size} points", f"give at least {least} points")

@@ -23,8 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.signal
 
-from gearpump.signals import SignalError
-from gearpump.signals._blocks import as_block, positive
+from gearpump.signals._blocks import SignalError, as_block, positive
 
 LOG2_3 = float(np.log2(3.0))
 #: oversampling of the band envelopes of :func:`direct_kurtogram` [-]
@@ -110,7 +109,20 @@ class Kurtogram:
     sample_rate: float
 
     def band_edges(self, row: int, column: int) -> tuple[float, float]:
-        """Return the edges [Hz] of the band that covers ``column`` at level row ``row``."""
+        """Return the edges of the band that covers ``column`` at level row ``row``.
+
+        Parameters
+        ----------
+        row : int
+            Row of :attr:`levels` [-].
+        column : int
+            Column of the band grid [-].
+
+        Returns
+        -------
+        tuple of float
+            Lower and upper band edges [Hz].
+        """
         width = 0.5 * self.sample_rate / 2.0 ** self.levels[row]
         index = int((column + 0.5) * (0.5 * self.sample_rate / self.kurtosis.shape[1]) // width)
         return index * width, (index + 1) * width

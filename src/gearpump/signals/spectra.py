@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 import scipy.signal
 
-from gearpump.signals import SignalError
 from gearpump.signals._blocks import (
     Segmenter,
+    SignalError,
     as_block,
     one_sided_density,
     positive,
