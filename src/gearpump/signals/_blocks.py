@@ -13,8 +13,11 @@ from gearpump.errors import DomainError
 
 
 class SignalError(DomainError):
-    """A signal-processing routine refuses its arguments (a band outside (0, Nyquist), a
-    segment longer than the data, too few points for a fit); ``field`` names the argument."""
+    """A signal-processing routine refuses its arguments.
+
+    A band outside (0, Nyquist), a segment longer than the data, too few points for a fit;
+    ``field`` names the argument.
+    """
 
 
 def as_block(block) -> np.ndarray:
@@ -73,7 +76,7 @@ def segment_power(segments: np.ndarray, window: np.ndarray) -> np.ndarray:
 
 def one_sided_density(power_sum: np.ndarray, count: int, window: np.ndarray,
                       sample_rate: float) -> np.ndarray:
-    """The one-sided density of :func:`scipy.signal.welch` from a sum of segment powers.
+    """Return the one-sided density of :func:`scipy.signal.welch` from segment powers.
 
     ``P = 2 |X|^2 / (fs sum(w^2))``, averaged over segments, not doubled at 0 Hz (nor at the
     Nyquist bin of an even segment) (Welch 1967; scipy's ``scaling="density"``).

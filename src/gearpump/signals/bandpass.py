@@ -64,7 +64,7 @@ def design_band(sample_rate: float, low: float, high: float, order: int = 4) -> 
 
 
 def impulse_margin(sos: np.ndarray, decay: float = DECAY) -> int:
-    """Samples after which the filter's impulse response stays below ``decay`` of its peak.
+    """Return the samples after which the impulse response stays below ``decay`` of its peak.
 
     Parameters
     ----------
@@ -182,18 +182,18 @@ class ZeroPhaseBandFilter:
 
 
 class MomentAccumulator:
-    """Count, mean and central moment sums ``M2, M3, M4`` of a stream, and its peak.
+    r"""Count, mean and central moment sums ``M2, M3, M4`` of a stream, and its peak.
 
     A block's own sums (two-pass) are merged with those so far by Pébay (2008), Eq. (3.1):
-    with :math:`\\delta = \\bar x_B - \\bar x_A`, :math:`n = n_A + n_B`,
+    with :math:`\delta = \bar x_B - \bar x_A`, :math:`n = n_A + n_B`,
 
     .. math::
-        M_2 &= M_{2A} + M_{2B} + \\delta^2 n_A n_B / n \\\\
-        M_3 &= M_{3A} + M_{3B} + \\delta^3 n_A n_B (n_A - n_B)/n^2
-               + 3\\delta (n_A M_{2B} - n_B M_{2A})/n \\\\
-        M_4 &= M_{4A} + M_{4B} + \\delta^4 n_A n_B (n_A^2 - n_A n_B + n_B^2)/n^3
-               + 6\\delta^2 (n_A^2 M_{2B} + n_B^2 M_{2A})/n^2
-               + 4\\delta (n_A M_{3B} - n_B M_{3A})/n
+        M_2 &= M_{2A} + M_{2B} + \delta^2 n_A n_B / n \\
+        M_3 &= M_{3A} + M_{3B} + \delta^3 n_A n_B (n_A - n_B)/n^2
+               + 3\delta (n_A M_{2B} - n_B M_{2A})/n \\
+        M_4 &= M_{4A} + M_{4B} + \delta^4 n_A n_B (n_A^2 - n_A n_B + n_B^2)/n^3
+               + 6\delta^2 (n_A^2 M_{2B} + n_B^2 M_{2A})/n^2
+               + 4\delta (n_A M_{3B} - n_B M_{3A})/n
     """
 
     def __init__(self):
@@ -242,7 +242,7 @@ class MomentAccumulator:
             raise SignalError("block", f"{self.count} samples", f"feed at least {least} samples")
 
     def rms(self) -> float:
-        """Root mean square (not the standard deviation): :math:`\\sqrt{\\bar x^2 + M_2/n}`.
+        r"""Root mean square (not the standard deviation): :math:`\sqrt{\bar x^2 + M_2/n}`.
 
         Returns
         -------
@@ -253,7 +253,7 @@ class MomentAccumulator:
         return float(np.sqrt(self.mean ** 2 + self.m2 / self.count))
 
     def std(self) -> float:
-        """Population standard deviation :math:`\\sqrt{M_2/n}` (``ddof=0``).
+        r"""Return the population standard deviation :math:`\sqrt{M_2/n}` (``ddof=0``).
 
         Returns
         -------
@@ -279,7 +279,7 @@ class MomentAccumulator:
         return float(self.count * self.m4 / self.m2 ** 2)
 
     def crest_factor(self) -> float:
-        """Peak over RMS, :math:`\\max|x| / x_\\mathrm{rms}` (:math:`\\sqrt 2` for a sine).
+        r"""Peak over RMS, :math:`\max|x| / x_\mathrm{rms}` (:math:`\sqrt 2` for a sine).
 
         Returns
         -------

@@ -1,20 +1,20 @@
-"""Two-segment (broken-stick) regression: where does a trend start to rise?
+r"""Two-segment (broken-stick) regression: where a trend starts to rise.
 
 The continuous hinge model (Hudson 1966, "Fitting segmented curves whose join points have to
 be estimated", J. Am. Stat. Assoc. 61, 1097-1129)
 
-.. math:: y = a + b x + c \\max(0, x - x_0)
+.. math:: y = a + b x + c \max(0, x - x_0)
 
 is linear in ``(a, b, c)`` for a fixed join ``x0``; ``x0`` is found by exact least squares on
 a fine grid of joins and a golden-section refinement between the best grid point's
 neighbours, and its confidence interval is the profile (likelihood-ratio) set of Lerman
 (1980), "Fitting segmented regression models by grid search", Appl. Stat. 29(1), 77-84:
 
-.. math:: \\{x_0 : \\mathrm{RSS}(x_0) \\le \\mathrm{RSS}_\\min
-          (1 + F_{1, n-4; 1-\\alpha}/(n-4))\\}.
+.. math:: \{x_0 : \mathrm{RSS}(x_0) \le \mathrm{RSS}_\min
+          (1 + F_{1, n-4; 1-\alpha}/(n-4))\}.
 
 Significance against the straight line: the statistic
-:math:`F = ((\\mathrm{RSS}_1 - \\mathrm{RSS}_2)/2) / (\\mathrm{RSS}_2/(n-4))`, maximised over
+:math:`F = ((\mathrm{RSS}_1 - \mathrm{RSS}_2)/2) / (\mathrm{RSS}_2/(n-4))`, maximised over
 the joins with a rise (``c > 0``). The search over ``x0`` makes the nominal
 :math:`F_{2, n-4}` law anti-conservative (Hinkley 1969, Biometrika 56; Davies 1987,
 Biometrika 74), so the p-value is a Monte-Carlo one under the null: ``F`` does not depend on
@@ -268,7 +268,7 @@ def two_segment_fit(x, y, min_side: int = 3, alpha: float = 0.05, robust: bool =
 
 
 def _leave_one_out(xs, ys, min_side, grid_points) -> int | None:
-    """The index whose removal lowers the grid RSS most, if it is an outlier."""
+    """Return the index whose removal lowers the grid RSS most, if it is an outlier."""
     best, best_rss = None, np.inf
     for i in range(xs.size):
         xi, yi = np.delete(xs, i), np.delete(ys, i)

@@ -1,8 +1,8 @@
-"""The squared envelope spectrum, Welch-averaged over a stream.
+r"""The squared envelope spectrum, Welch-averaged over a stream.
 
 Randall, R. B. and Antoni, J. (2011), "Rolling element bearing diagnostics - A tutorial",
 Mech. Syst. Signal Process. 25(2), 485-520, §3.3: the spectrum of the squared envelope
-:math:`|x + i\\,\\mathcal H x|^2` of a band-filtered signal shows the repetition rate of the
+:math:`|x + i\,\mathcal H x|^2` of a band-filtered signal shows the repetition rate of the
 impacts that excite the band (and its harmonics), where the raw spectrum shows only the band.
 
 Choice: the analytic signal is taken by FFT (:func:`scipy.signal.hilbert`) on each

@@ -1,8 +1,8 @@
-"""Spectral kurtosis and the fast kurtogram.
+r"""Spectral kurtosis and the fast kurtogram.
 
 - Antoni, J. (2006), "The spectral kurtosis: a useful tool for characterising non-stationary
   signals", Mech. Syst. Signal Process. 20(2), 282-307: the STFT estimator, Eq. (14),
-  :math:`K(f) = \\langle |X(t,f)|^4 \\rangle / \\langle |X(t,f)|^2 \\rangle^2 - 2`.
+  :math:`K(f) = \langle |X(t,f)|^4 \rangle / \langle |X(t,f)|^2 \rangle^2 - 2`.
 - Antoni, J. (2007), "Fast computation of the kurtogram for the detection of transient
   faults", Mech. Syst. Signal Process. 21(1), 108-124: the 1/3-binary tree of quasi-analytic
   FIR filters with decimation (§3, Fig. 4), following the author's published MATLAB
@@ -42,12 +42,12 @@ def _kurtosis(c: np.ndarray) -> float:
 
 def spectral_kurtosis(x, sample_rate: float, nperseg: int = 256, overlap: float = 0.75,
                       window="hann") -> tuple[np.ndarray, np.ndarray]:
-    """Spectral kurtosis by the short-time Fourier transform (Antoni 2006, Eq. 14).
+    r"""Spectral kurtosis by the short-time Fourier transform (Antoni 2006, Eq. 14).
 
-    .. math:: K(f_j) = \\frac{\\langle |X_k(f_j)|^4\\rangle_k}{\\langle |X_k(f_j)|^2\\rangle_k^2} - 2
+    .. math:: K(f_j) = \frac{\langle |X_k(f_j)|^4\rangle_k}{\langle |X_k(f_j)|^2\rangle_k^2} - 2
 
-    over the windowed segments ``k``. For stationary Gaussian noise :math:`K \\approx 0` at
-    the interior bins (at 0 Hz and at Nyquist :math:`X` is real and :math:`K \\approx 1`); a
+    over the windowed segments ``k``. For stationary Gaussian noise :math:`K \approx 0` at
+    the interior bins (at 0 Hz and at Nyquist :math:`X` is real and :math:`K \approx 1`); a
     pure tone gives :math:`-1`; transients raise K in the bands they excite.
 
     Parameters
@@ -129,8 +129,10 @@ class Kurtogram:
 
     @property
     def best(self) -> tuple[float, float, float, float]:
-        """The band of highest kurtosis: ``(low [Hz], high [Hz], level [-], kurtosis [-])``
-        (the coarsest one on ties)."""
+        """The band of highest kurtosis (the coarsest one on ties).
+
+        ``(low [Hz], high [Hz], level [-], kurtosis [-])``.
+        """
         row, column = np.unravel_index(int(np.argmax(self.kurtosis)), self.kurtosis.shape)
         low, high = self.band_edges(int(row), int(column))
         return low, high, float(self.levels[row]), float(self.kurtosis[row, column])
@@ -226,7 +228,7 @@ def fast_kurtogram(x, sample_rate: float, levels: int) -> Kurtogram:
 
 
 def direct_kurtogram(x, sample_rate: float, levels: int) -> Kurtogram:
-    """The same band grid as :func:`fast_kurtogram`, each band by an ideal FFT band-pass.
+    """Compute the band grid of :func:`fast_kurtogram` by ideal FFT band-passes.
 
     The FFT bins of the band ``[f_lo, f_hi)`` (positive frequencies only: the analytic
     signal's band) are shifted to 0 Hz and transformed back, zero-padded to ``OVERSAMPLE``

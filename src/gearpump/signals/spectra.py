@@ -23,14 +23,14 @@ from gearpump.signals._blocks import (
 
 
 class WelchAccumulator:
-    """Welch's averaged periodogram, fed block by block.
+    r"""Welch's averaged periodogram, fed block by block.
 
     Segment ``k`` covers samples ``[k step, k step + nperseg)`` of the whole stream, with
     ``step = nperseg - noverlap`` and ``noverlap = round(overlap nperseg)``; each segment has
     its mean removed, is multiplied by the window and transformed. The density is
 
-    .. math:: P(f_j) = \\frac{c_j}{K f_s \\sum_n w_n^2}
-              \\sum_{k=1}^{K} \\Big|\\sum_n w_n (x_{k,n} - \\bar x_k) e^{-2\\pi i j n/N}\\Big|^2
+    .. math:: P(f_j) = \frac{c_j}{K f_s \sum_n w_n^2}
+              \sum_{k=1}^{K} \Big|\sum_n w_n (x_{k,n} - \bar x_k) e^{-2\pi i j n/N}\Big|^2
 
     with :math:`c_j = 2` except at 0 Hz (and at the Nyquist bin of an even ``nperseg``),
     :math:`c_j = 1` there (Welch 1967).
@@ -95,9 +95,9 @@ class WelchAccumulator:
                                  self.sample_rate)
 
     def rms(self) -> float:
-        """Root mean square of the mean-removed signal from the density (Parseval).
+        r"""Root mean square of the mean-removed signal from the density (Parseval).
 
-        .. math:: x_\\mathrm{rms}^2 = \\sum_j P(f_j)\\,\\Delta f,\\quad \\Delta f = f_s/N
+        .. math:: x_\mathrm{rms}^2 = \sum_j P(f_j)\,\Delta f,\quad \Delta f = f_s/N
 
         The rectangle sum over the bins is Parseval's identity for the window-weighted
         segments: it is the mean square of ``w (x - mean)`` divided by the mean of ``w^2``,
