@@ -12,12 +12,12 @@ FS = 50_000.0
 N = 2 ** 16
 
 
-def resonance(seed=3, noise=2.0):
-    """A resonance at 18 kHz (2 kHz half-power bandwidth) rung by random impulses (300/s),
-    in Gaussian noise ``noise`` times its RMS."""
+def resonance(seed=3, noise=2.0, frequency=18_000.0):
+    """A resonance at ``frequency`` [Hz] (2 kHz half-power bandwidth) rung by random impulses
+    (300/s), in Gaussian noise ``noise`` times its RMS."""
     rng = np.random.default_rng(seed)
     t = np.arange(int(0.01 * FS)) / FS
-    ring = np.exp(-np.pi * 2000.0 * t) * np.sin(2 * np.pi * 18_000.0 * t)
+    ring = np.exp(-np.pi * 2000.0 * t) * np.sin(2 * np.pi * frequency * t)
     impulses = np.where(rng.random(N) < 300.0 / FS, rng.normal(size=N), 0.0)
     x = np.convolve(impulses, ring)[:N]
     return x / x.std() + noise * rng.normal(size=N)
@@ -62,6 +62,17 @@ def test_fast_and_direct_kurtograms_pick_the_resonance_band(levels):
     same = (low, high, level) == (d_low, d_high, d_level)
     adjacent = level == d_level and (high == d_low or low == d_high)
     assert same or (adjacent and kurt == pytest.approx(d_kurt, rel=0.1))
+
+
+@pytest.mark.parametrize("frequency", [3_000.0, 7_300.0, 11_000.0, 22_500.0])
+def test_the_best_band_follows_the_resonance_through_the_tree(frequency):
+    """Low and high halves, binary and ternary splits keep their bands in order: both
+    methods' best band holds the resonance (they may pick different levels: the FIR bands'
+    kurtosis runs 20-35 % above the brick-wall bands', whose sinc tails smear the bursts)."""
+    x = resonance(frequency=frequency)
+    for method in (fast_kurtogram, direct_kurtogram):
+        low, high, _, kurt = method(x, FS, 5).best
+        assert low <= frequency <= high and kurt > 3.0, method.__name__
 
 
 def test_gaussian_noise_has_no_impulsive_band():
