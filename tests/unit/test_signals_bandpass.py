@@ -71,6 +71,18 @@ def test_streamed_filter_equals_the_whole_signal_filter(low, high):
     assert np.max(np.abs(y - whole)) < 1e-9 * np.sqrt(np.mean(whole ** 2))
 
 
+def test_a_stream_shorter_than_the_margin_is_filtered_whole():
+    x = np.random.default_rng(14).normal(size=50)
+    sos = design_band(FS, 1000.0, 2000.0)
+    filt = ZeroPhaseBandFilter(sos)
+    assert filt.add(x).size == 0
+    np.testing.assert_allclose(filt.finish(), scipy.signal.sosfiltfilt(sos, x, padtype=None),
+                               rtol=1e-12, atol=1e-15)
+    assert filt.finish().size == 0
+    with pytest.raises(SignalError):
+        filt.add(x)
+
+
 def test_a_short_margin_breaks_the_equality():
     """The check above can fail: a quarter of the decay margin leaves visible seams."""
     x = np.random.default_rng(5).normal(size=30_000)

@@ -175,9 +175,6 @@ class ZeroPhaseBandFilter:
             self._finished = True
             return np.empty(0)
         self._finished = True
-        if self._received - max(0, self._done - self.margin) <= 3 * (2 * len(self.sos) + 1):
-            raise SignalError("block", f"{self._received} samples",
-                              "the stream is too short for the filter")
         return self._filter_to(self._received, self._received)
 
 

@@ -169,12 +169,12 @@ def _interval(design, grid_rss, f, join, threshold):
     joins = design.joins
     inside = np.concatenate([joins[grid_rss <= threshold], [join]])
     ends = []
-    for end, outside in ((inside.min(), joins < inside.min()),
-                         (inside.max(), joins > inside.max())):
+    for end, outside, nearest in ((inside.min(), joins < inside.min(), np.max),
+                                  (inside.max(), joins > inside.max(), np.min)):
         if not outside.any():
             ends.append(float(end))
             continue
-        neighbour = joins[outside].max() if end == inside.min() else joins[outside].min()
+        neighbour = nearest(joins[outside])         # the grid point next to the set
         ends.append(float(scipy.optimize.brentq(lambda j: f(j) - threshold, neighbour, end,
                                                 xtol=1e-14 * (joins[-1] - joins[0]))))
     return ends[0], ends[1]
