@@ -26,7 +26,7 @@ LAYERS = (
     ("config", ("config",)),
     ("geometry", ("geometry",)),
     ("kinematics", ("kinematics",)),
-    ("physics", ("fluid", "bearings", "loads", "dynamics", "lp")),
+    ("physics", ("fluid", "bearings", "loads", "dynamics", "lp", "detection")),
     ("plotting", ("plotting",)),
     ("results", ("results",)),
     ("studies", ("studies",)),
