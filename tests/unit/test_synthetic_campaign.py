@@ -88,6 +88,8 @@ def test_the_resonance_band_is_gaussian_below_inception_and_impulsive_above():
     assert low.collapses == 0 and high.collapses > 100
     assert abs(kurtosis(resonance_band(low.signals["acc"]), fisher=False) - 3.0) < 0.3
     assert kurtosis(resonance_band(high.signals["acc"]), fisher=False) > 4.0
+    assert abs(kurtosis(band(low.signals["acc"], 20e3, 24.5e3), fisher=False) - 3.0) < 0.3
+    assert kurtosis(band(high.signals["acc"], 20e3, 24.5e3), fisher=False) > 4.0
     hyd = band(high.signals["hyd"], 11e3, 14.5e3)     # about the line's 12.8 kHz mode
     assert kurtosis(hyd, fisher=False) > 4.0
 
@@ -95,7 +97,9 @@ def test_the_resonance_band_is_gaussian_below_inception_and_impulsive_above():
 def test_the_envelope_of_the_resonance_band_carries_the_mesh_frequency():
     speed = 1.3 * SPEC.onset_speed
     run = synthesize_run(PUMP, SPEC, speed, T40, 3)
-    env = np.abs(hilbert(resonance_band(run.signals["acc"]))) ** 2
+    # the 23 kHz mode (0.46 ms decay) rings shorter than a mesh period (1.2 ms); the 8 kHz
+    # mode's 1 ms ringing smears the modulation (found in 3 to 8 seeds of 15 at 1 s)
+    env = np.abs(hilbert(band(run.signals["acc"], 20e3, 24.5e3))) ** 2
     spectrum = np.abs(np.fft.rfft(env - env.mean()))
     f = np.fft.rfftfreq(env.size, 1.0 / FS)
     f_mesh = 12 * (speed / RPM) / 60.0
