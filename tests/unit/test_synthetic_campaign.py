@@ -131,6 +131,8 @@ def test_the_cavitation_number_and_the_inception_truth():
     by_hand = (1.0e5 - 2000.0) / (0.5 * rho * (3200 * RPM * 0.0175) ** 2)
     assert run_sigma(PUMP, SPEC, 3200 * RPM, T40) == pytest.approx(by_hand, rel=1e-12)
     assert inception_speed(PUMP, SPEC, T40) == pytest.approx(3200 * RPM, rel=1e-12)
+    hot = 870.0 * (1.0 - 6.5e-4 * 40.0)                 # a hotter oil is lighter
+    assert run_sigma(PUMP, SPEC, 3200 * RPM, T80) == pytest.approx(by_hand * rho / hot, rel=1e-12)
     for temp in (T40, T80):
         start = inception_speed(PUMP, SPEC, temp)
         assert run_sigma(PUMP, SPEC, start, temp) == pytest.approx(
@@ -189,6 +191,17 @@ def test_the_prototype_built_not_to_cavitate_has_no_impulses():
     b = synthesize_run(PUMP, SPEC, 0.8 * SPEC.onset_speed, T40, 7)
     for name, _ in CHANNELS:
         np.testing.assert_array_equal(a.signals[name], b.signals[name])
+
+
+def test_the_inlet_transducer_sees_the_collapses_through_its_bandwidth():
+    speed = 1.3 * SPEC.onset_speed
+    quiet = synthesize_run(PUMP, replace(SPEC, cavitating=False), speed, T40, 6)
+    loud = synthesize_run(PUMP, SPEC, speed, T40, 6)
+    spikes = loud.signals["p_in"].astype(float) - quiet.signals["p_in"].astype(float)
+    assert np.std(spikes) > 0.3 * np.std(quiet.signals["p_in"])
+    f, p = welch(spikes, fs=FS, nperseg=4096)
+    # a second-order low pass at 5 kHz: -40 dB/decade above it
+    assert np.interp(20e3, f, p) < 0.02 * np.interp(1e3, f, p)
 
 
 def test_the_records_are_deterministic_per_seed_and_run():
