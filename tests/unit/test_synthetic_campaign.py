@@ -146,6 +146,9 @@ def test_hotter_oil_cavitates_earlier_and_over_a_wider_range():
     assert n80 < n40 and w80 > w40
     assert 0.10 <= 1.0 - n80 / n40 <= 0.20
     assert 1.5 <= w80 / w40 <= 2.0
+    # the documented defaults: omega_d/omega_i = 1 + 0.15 at T_ref, 1 + 0.15 (1 + 0.02 x 40) hot
+    assert w40 / n40 == pytest.approx(0.15, rel=1e-12)
+    assert w80 / n80 == pytest.approx(0.15 * 1.8, rel=1e-12)
     hot = replace(SPEC, reference_temperature=T40)      # the same law from another order
     assert inception_speed(PUMP, hot, T80) == pytest.approx(n80, rel=1e-12)
 
@@ -257,6 +260,7 @@ def test_the_floor_shape_and_the_modal_response():
 @pytest.mark.parametrize("change", [
     {"noise": -0.1}, {"rate_modulation": 1.2}, {"duration": 0.0},
     {"outlet_pressure": 0.5e5}, {"speeds": ()}, {"developed_width": 0.0},
+    {"temperatures": (313.15, 213.15)},           # sigma_i(T) would be <= 0 at beta = 0.01/K
 ])
 def test_bad_campaign_values_are_refused(change):
     with pytest.raises(ValueError):

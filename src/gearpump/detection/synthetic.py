@@ -1,8 +1,8 @@
 r"""The synthetic cavitation campaign: what the sensors of a speed sweep would record.
 
 An external gear pump on a test rig, swept in speed, with four sensors (:data:`CHANNELS`):
-a casing accelerometer ``acc`` [m/s^2], a line hydrophone ``hyd`` [Pa], and the inlet and
-outlet pressure transducers ``p_in``, ``p_out`` [Pa, absolute]. The model, its constants and
+a casing accelerometer ``acc`` [m/s^2], a line hydrophone ``hyd`` [Pa, dynamic: zero mean],
+and the inlet and outlet pressure transducers ``p_in``, ``p_out`` [Pa, absolute]. The model, its constants and
 their sources are in docs/_synthetic_campaign_model.md. In short, per run:
 
 - the cavitation number :math:`\sigma` of :func:`gearpump.lp.cavitation.cavitation_number`
@@ -234,6 +234,11 @@ class CampaignSpec:
                      "flow_drop_coefficient", "flow_noise", "outlet_ripple_growth"):
             if not getattr(self, name) >= 0.0:
                 raise ValueError(f"{name} = {getattr(self, name)!r}: must be >= 0")
+        for name in ("inception_temperature_coefficient", "width_temperature_coefficient"):
+            for temp in self.temperatures:
+                if not 1.0 + getattr(self, name) * (temp - self.reference) > 0.0:
+                    raise ValueError(f"temperatures = {temp!r}: 1 + {name} (T - T_ref) "
+                                     "must be > 0")
 
     @property
     def reference(self) -> float:
