@@ -33,75 +33,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from gearpump.detection.synthetic_sources import (
+    CHANNEL_MODELS,
+    REFERENCE_LOAD,
     collapse_times,
     coloured_noise,
+    floor_rms,
     impulse_train_response,
     mesh_tones,
     modal_response,
+    tone_amplitudes,
 )
 from gearpump.lp.cavitation import cavitation_number
 
 #: the sensors: name and kind (the campaign manifest's ``kind``)
 CHANNELS = (("acc", "accelerometer"), ("hyd", "hydrophone"), ("p_in", "pressure"),
             ("p_out", "pressure"))
-
-#: the speed and the pressure rise at which the channel levels below are stated
-#: (1500 rpm [rad/s], 20 bar [Pa])
-REFERENCE_SPEED = 50.0 * math.pi
-REFERENCE_LOAD = 20.0e5
-
-
-@dataclass(frozen=True)
-class ChannelModel:
-    r"""The levels of one sensor (docs/_synthetic_campaign_model.md, table of channels).
-
-    Attributes
-    ----------
-    tone : float
-        Mesh fundamental :math:`A_1` at the reference speed and load (SI units of the channel).
-    tone_speed_exponent : float
-        :math:`p` in :math:`A_k \propto (\omega/\omega_{ref})^p` [-].
-    tone_order_exponent : float
-        :math:`q` in :math:`A_k \propto k^{-q}` [-].
-    bandwidth : float
-        Highest tone frequency the sensor passes [Hz].
-    floor : float
-        Broadband floor RMS at the reference speed (SI units of the channel).
-    floor_corner : float
-        Corner of the floor's low-pass shape [Hz].
-    modes : tuple
-        ``(frequency [Hz], damping ratio [-], gain [-])`` rung by each collapse.
-    impulse : float
-        Median collapse peak at the developed onset, in floor RMS at the inception speed [-].
-    """
-
-    tone: float
-    tone_speed_exponent: float
-    tone_order_exponent: float
-    bandwidth: float
-    floor: float
-    floor_corner: float
-    modes: tuple[tuple[float, float, float], ...] = ()
-    impulse: float = 0.0
-
-
-#: floor RMS grows as (omega/omega_ref)^1.5 (flow-noise power ~ u^3) [-]
-FLOOR_SPEED_EXPONENT = 1.5
-
-CHANNEL_MODELS = {
-    # casing modes near 8, 23 and 31 kHz, 1.5-2.5 % damping
-    "acc": ChannelModel(3.0, 2.0, 2.0, 50e3, 1.0, 2e3,
-                        ((8e3, 0.02, 0.6), (23e3, 0.015, 1.0), (31e3, 0.025, 0.8)), 6.0),
-    # line and mounting modes; 30.5 kHz ~ the (1,1) transverse mode 1.84 c/(pi D) of a 25 mm
-    # bore at c = 1300 m/s
-    "hyd": ChannelModel(1500.0, 1.5, 2.0, 50e3, 300.0, 1e3,
-                        ((5.2e3, 0.03, 0.5), (12.8e3, 0.02, 1.0), (30.5e3, 0.02, 0.6)), 6.0),
-    # piezoresistive transducer: a second-order low pass near 5 kHz
-    "p_in": ChannelModel(800.0, 1.0, 1.5, 5e3, 100.0, 500.0, ((5e3, 0.7, 1.0),), 6.0),
-    # ripple ~ 2 % of the pressure rise at the reference point
-    "p_out": ChannelModel(0.02 * REFERENCE_LOAD, 1.0, 1.5, 5e3, 1500.0, 500.0),
-}
-
 
 @dataclass(frozen=True)
 class PumpTraits:
@@ -483,19 +429,6 @@ class SyntheticRun:
     collapse_rate: float = 0.0
 
 
-def _tone_amplitudes(model: ChannelModel, speed: float, load: float, mesh_frequency: float,
-                     sample_rate: float) -> np.ndarray:
-    top = min(model.bandwidth, 0.45 * sample_rate)
-    k = np.arange(1, int(top // mesh_frequency) + 1)
-    level = model.tone * (load / REFERENCE_LOAD) * (speed / REFERENCE_SPEED) ** (
-        model.tone_speed_exponent)
-    return level * k ** (-model.tone_order_exponent)
-
-
-def _floor_rms(model: ChannelModel, speed: float) -> float:
-    return model.floor * (speed / REFERENCE_SPEED) ** FLOOR_SPEED_EXPONENT
-
-
 def synthesize_run(pump: PumpTraits, spec: CampaignSpec, speed: float, temperature: float,
                    run_index: int) -> SyntheticRun:
     r"""Return the four records and the flow of one run (deterministic).
@@ -554,14 +487,14 @@ def synthesize_run(pump: PumpTraits, spec: CampaignSpec, speed: float, temperatu
         model = CHANNEL_MODELS[name]
         tones_rng, floor_rng, noise_rng = streams[3 + 3 * c: 6 + 3 * c]
         tones = mesh_tones(t, shaft, pump.teeth,
-                           _tone_amplitudes(model, speed, load, mesh, fs), tones_rng)
+                           tone_amplitudes(model, speed, load, mesh, fs), tones_rng)
         if name == "p_out":
             tones *= 1.0 + spec.outlet_ripple_growth * max(x - 1.0, 0.0)
-        floor = _floor_rms(model, speed)
+        floor = floor_rms(model, speed)
         out = tones + coloured_noise(n, fs, model.floor_corner, floor, floor_rng)
         out += spec.noise * floor * noise_rng.standard_normal(n)
         if name in responses and times.size:
-            scale = model.impulse * _floor_rms(model, spec.onset_speed)
+            scale = model.impulse * floor_rms(model, spec.onset_speed)
             out += impulse_train_response(times, scale * amps, responses[name], n, fs)
         if name == "p_in":
             out += spec.inlet_pressure
@@ -577,7 +510,7 @@ def synthesize_run(pump: PumpTraits, spec: CampaignSpec, speed: float, temperatu
                         collapse_rate=rate)
 
 
-__all__ = ["CHANNELS", "CHANNEL_MODELS", "CampaignSpec", "ChannelModel", "PumpTraits",
+__all__ = ["CHANNELS", "CHANNEL_MODELS", "CampaignSpec", "PumpTraits",
            "SyntheticRun", "density_at", "developed_speed", "inception_sigma",
            "inception_speed", "intensity", "run_sigma", "synthesize_run",
            "volumetric_efficiency"]

@@ -14,12 +14,15 @@ generator it is given:
   transducer's second-order low pass;
 - :func:`impulse_train_response`: collapses of random amplitudes convolved with a response.
 
-No pump physics beyond the signal forms; :mod:`gearpump.detection.synthetic` sets the levels.
+It also holds the levels of each sensor (:data:`CHANNEL_MODELS`, :func:`tone_amplitudes`,
+:func:`floor_rms`); :mod:`gearpump.detection.synthetic` holds the cavitation laws and puts
+the sources together.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.signal import oaconvolve
@@ -253,5 +256,116 @@ def impulse_train_response(times: np.ndarray, amplitudes: np.ndarray, response: 
     return oaconvolve(train, response)[lead:lead + n_samples]
 
 
-__all__ = ["coloured_noise", "collapse_times", "impulse_train_response", "mesh_tones",
-           "modal_response"]
+# --- the levels of each sensor (docs/_synthetic_campaign_model.md, §4) ---
+
+#: the speed and the pressure rise at which the channel levels below are stated
+#: (1500 rpm [rad/s], 20 bar [Pa])
+REFERENCE_SPEED = 50.0 * math.pi
+REFERENCE_LOAD = 20.0e5
+
+
+@dataclass(frozen=True)
+class ChannelModel:
+    r"""The levels of one sensor (docs/_synthetic_campaign_model.md, table of channels).
+
+    Attributes
+    ----------
+    tone : float
+        Mesh fundamental :math:`A_1` at the reference speed and load (SI units of the channel).
+    tone_speed_exponent : float
+        :math:`p` in :math:`A_k \propto (\omega/\omega_{ref})^p` [-].
+    tone_order_exponent : float
+        :math:`q` in :math:`A_k \propto k^{-q}` [-].
+    bandwidth : float
+        Highest tone frequency the sensor passes [Hz].
+    floor : float
+        Broadband floor RMS at the reference speed (SI units of the channel).
+    floor_corner : float
+        Corner of the floor's low-pass shape [Hz].
+    modes : tuple
+        ``(frequency [Hz], damping ratio [-], gain [-])`` rung by each collapse.
+    impulse : float
+        Median collapse peak at the developed onset, in floor RMS at the inception speed [-].
+    """
+
+    tone: float
+    tone_speed_exponent: float
+    tone_order_exponent: float
+    bandwidth: float
+    floor: float
+    floor_corner: float
+    modes: tuple[tuple[float, float, float], ...] = ()
+    impulse: float = 0.0
+
+
+#: floor RMS grows as (omega/omega_ref)^1.5 (flow-noise power ~ u^3) [-]
+FLOOR_SPEED_EXPONENT = 1.5
+
+CHANNEL_MODELS = {
+    # casing modes near 8, 23 and 31 kHz, 1.5-2.5 % damping
+    "acc": ChannelModel(3.0, 2.0, 2.0, 50e3, 1.0, 2e3,
+                        ((8e3, 0.02, 0.6), (23e3, 0.015, 1.0), (31e3, 0.025, 0.8)), 6.0),
+    # line and mounting modes; 30.5 kHz ~ the (1,1) transverse mode 1.84 c/(pi D) of a 25 mm
+    # bore at c = 1300 m/s
+    "hyd": ChannelModel(1500.0, 1.5, 2.0, 50e3, 300.0, 1e3,
+                        ((5.2e3, 0.03, 0.5), (12.8e3, 0.02, 1.0), (30.5e3, 0.02, 0.6)), 6.0),
+    # piezoresistive transducer: a second-order low pass near 5 kHz
+    "p_in": ChannelModel(800.0, 1.0, 1.5, 5e3, 100.0, 500.0, ((5e3, 0.7, 1.0),), 6.0),
+    # ripple ~ 2 % of the pressure rise at the reference point
+    "p_out": ChannelModel(0.02 * REFERENCE_LOAD, 1.0, 1.5, 5e3, 1500.0, 500.0),
+}
+
+
+
+def tone_amplitudes(model: ChannelModel, speed: float, load: float, mesh_frequency: float,
+                    sample_rate: float) -> np.ndarray:
+    r"""Return :math:`A_k = A_1 (\Delta p/\Delta p_{ref})(\omega/\omega_{ref})^p k^{-q}` [SI].
+
+    For the harmonics :math:`k f_m` up to the sensor bandwidth and 0.45 x the sample rate.
+
+    Parameters
+    ----------
+    model : ChannelModel
+        The sensor's levels.
+    speed : float
+        Driving-gear speed :math:`\omega` [rad/s].
+    load : float
+        Pressure rise :math:`\Delta p` [Pa].
+    mesh_frequency : float
+        :math:`f_m` [Hz].
+    sample_rate : float
+        Sampling frequency [Hz].
+
+    Returns
+    -------
+    ndarray
+        :math:`A_k`, k = 1..K (SI units of the channel).
+    """
+    top = min(model.bandwidth, 0.45 * sample_rate)
+    k = np.arange(1, int(top // mesh_frequency) + 1)
+    level = model.tone * (load / REFERENCE_LOAD) * (speed / REFERENCE_SPEED) ** (
+        model.tone_speed_exponent)
+    return level * k ** (-model.tone_order_exponent)
+
+
+def floor_rms(model: ChannelModel, speed: float) -> float:
+    r"""Return the floor RMS :math:`F_{ref}(\omega/\omega_{ref})^{1.5}` [SI units of the channel].
+
+    Parameters
+    ----------
+    model : ChannelModel
+        The sensor's levels.
+    speed : float
+        Driving-gear speed :math:`\omega` [rad/s].
+
+    Returns
+    -------
+    float
+        RMS of the broadband floor (SI units of the channel).
+    """
+    return model.floor * (speed / REFERENCE_SPEED) ** FLOOR_SPEED_EXPONENT
+
+
+__all__ = ["CHANNEL_MODELS", "ChannelModel", "FLOOR_SPEED_EXPONENT", "REFERENCE_LOAD",
+           "REFERENCE_SPEED", "coloured_noise", "collapse_times", "floor_rms",
+           "impulse_train_response", "mesh_tones", "modal_response", "tone_amplitudes"]
