@@ -33,7 +33,7 @@ _EXPORTS = {
     **dict.fromkeys(("load_pump", "check_pump", "run_geometry", "run_lp", "run_loads",
                      "run_micromotion", "run_modal", "run_dynamics", "run_bearing",
                      "run_validation", "fit_drag", "load_result", "run_efficiency", "run_map",
-                     "run_cavitation_sweep"),
+                     "run_cavitation_sweep", "detect_cavitation", "synthesize_campaign"),
                     "gearpump.api"),
     "PumpInput": "gearpump.config.schema",
     "InputError": "gearpump.errors",
@@ -51,6 +51,7 @@ _EXPORTS = {
     "DragFitResult": "gearpump.results.drag",
     "EfficiencyMapResult": "gearpump.results.efficiency_map",
     "CavitationSweepResult": "gearpump.results.cavitation",
+    "CavitationDetectionResult": "gearpump.results.detection",
 }
 __all__ = [
     "__version__", "load_pump", "check_pump", "run_geometry", "run_lp", "run_loads",
@@ -59,12 +60,14 @@ __all__ = [
     "GeometryResult", "KinematicsResult", "ModalResult", "SweepResult", "LPResult",
     "LoadsResult", "MicromotionResult", "BearingResult", "ValidationResult", "DragFitResult",
     "run_efficiency", "run_map", "EfficiencyMapResult", "run_cavitation_sweep",
-    "CavitationSweepResult",
+    "CavitationSweepResult", "detect_cavitation", "synthesize_campaign",
+    "CavitationDetectionResult",
 ]
 
 if TYPE_CHECKING:
     from gearpump.api import (
         check_pump,
+        detect_cavitation,
         fit_drag,
         load_pump,
         load_result,
@@ -79,11 +82,13 @@ if TYPE_CHECKING:
         run_micromotion,
         run_modal,
         run_validation,
+        synthesize_campaign,
     )
     from gearpump.config.schema import PumpInput
     from gearpump.errors import BudgetError, ConvergenceError, InputError
     from gearpump.results.bearing import BearingResult
     from gearpump.results.cavitation import CavitationSweepResult
+    from gearpump.results.detection import CavitationDetectionResult
     from gearpump.results.drag import DragFitResult
     from gearpump.results.dynamics import ModalResult, SweepResult
     from gearpump.results.efficiency_map import EfficiencyMapResult

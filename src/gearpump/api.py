@@ -32,6 +32,7 @@ if TYPE_CHECKING:
     from gearpump.config.schema import PumpInput
     from gearpump.results.bearing import BearingResult
     from gearpump.results.cavitation import CavitationSweepResult
+    from gearpump.results.detection import CavitationDetectionResult
     from gearpump.results.drag import DragFitResult
     from gearpump.results.dynamics import ModalResult, SweepResult
     from gearpump.results.efficiency_map import EfficiencyMapResult
@@ -596,6 +597,115 @@ def solve_journal_bearing(values: dict, shown: dict, keys: dict) -> BearingResul
 
 # ----------------------------------------------------------------------------- files
 
+def detect_cavitation(campaign: str | Path, reference: str | Path | None = None,
+                      band_hz: tuple[float, float] | None = None, workers: int = 1,
+                      model: str = "off", progress: bool = False,
+                      settings=None) -> CavitationDetectionResult:
+    """Detect the cavitation onset of every channel of a measured speed sweep (issue 13).
+
+    The procedure of docs/cavitation-detection.md: Welch spectra, the band of each channel
+    (the user's, else above the mesh harmonics where the kurtogram is highest), the zero-phase
+    band RMS and kurtosis, their change point against speed and against the cavitation
+    number with a confidence interval, the efficiency drop from the measured flows, the lead,
+    and the intensity index against a reference campaign.
+
+    Parameters
+    ----------
+    campaign : str or Path
+        The campaign manifest (TOML; its format in docs/cavitation-detection.md).
+    reference : str or Path, optional
+        A reference campaign with the same channels (e.g. the prototype built not to cavitate).
+    band_hz : tuple of float, optional
+        (low, high) band of every channel [Hz]; default chosen per channel from the data.
+    workers : int
+        Processes over the runs (1: in this process).
+    model : str
+        ``"on"``, ``"auto"`` (when the pump file names a cavitation model) or ``"off"``: the LP
+        cavitation sweep beside the measurement.
+    progress : bool
+        Show progress bars on stderr.
+    settings : gearpump.studies.detection.DetectionSettings, optional
+        The procedure's settings (``band_hz`` overrides its band).
+
+    Returns
+    -------
+    CavitationDetectionResult
+        Its ``summary()`` is the ``--json`` dict (``onset_speed_rpm`` per channel, ...).
+    """
+    from dataclasses import replace
+
+    from gearpump.studies.detection import DetectionSettings
+    from gearpump.studies.detection import detect_cavitation as detect
+
+    if model not in ("on", "auto", "off"):
+        raise InputError("model", model, 'must be "on", "auto" or "off"')
+    settings = settings or DetectionSettings()
+    if band_hz is not None:
+        low, high = (float(v) for v in band_hz)
+        if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
+            raise InputError("band_hz", _shown(band_hz), "needs finite 0 < low < high [Hz]")
+        settings = replace(settings, band=(low, high))
+    return detect(campaign, reference, settings, workers=workers, progress=progress,
+                  model=model)
+
+
+def synthesize_campaign(outdir: str | Path, pump_path: str | Path, onset_speed: float,
+                        speeds: Sequence[float], temperatures: Sequence[float],
+                        inlet_pressure: float = 1.0e5, outlet_pressure: float = 21.0e5,
+                        duration: float = 2.0, sample_rate: float = 100e3, noise: float = 0.05,
+                        cavitating: bool = True, seed: int = 1, formats=("wav",),
+                        workers: int = 1, progress: bool = False) -> dict:
+    """Write a synthetic cavitation campaign with a known onset (issue 13 item 6; SI inputs).
+
+    Parameters
+    ----------
+    outdir : str or Path
+        Folder to write into.
+    pump_path : str or Path
+        Pump file whose gears and oil the signals follow.
+    onset_speed : float
+        Inception speed at the first temperature and ``inlet_pressure`` [rad/s].
+    speeds : sequence of float
+        Run speeds [rad/s].
+    temperatures : sequence of float
+        Oil temperatures [K]; each with every speed.
+    inlet_pressure, outlet_pressure : float
+        Absolute pressures [Pa].
+    duration : float
+        Length of each run [s].
+    sample_rate : float
+        [Hz].
+    noise : float
+        Sensor noise as a fraction of each channel's floor [-].
+    cavitating : bool
+        False: the prototype built not to cavitate.
+    seed : int
+        Random seed.
+    formats : sequence of str
+        Any of ``wav``, ``csv``, ``h5``, ``tdms``, ``uff``.
+    workers : int
+        Processes over the runs.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    dict
+        The truth (inception and developed speeds per temperature [rpm]) and the manifests.
+    """
+    from gearpump.detection.synthetic import CampaignSpec
+    from gearpump.studies.synthesis import write_synthetic_campaign
+
+    spec = CampaignSpec(onset_speed=float(onset_speed), speeds=tuple(float(v) for v in speeds),
+                        temperatures=tuple(float(t) for t in temperatures),
+                        inlet_pressure=float(inlet_pressure),
+                        outlet_pressure=float(outlet_pressure), duration=float(duration),
+                        sample_rate=float(sample_rate), noise=float(noise),
+                        cavitating=bool(cavitating), seed=int(seed))
+    return write_synthetic_campaign(outdir, pump_path, spec, formats=formats, workers=workers,
+                                    progress=progress)
+
+
 def load_result(path: str | Path):
     """Load any result saved by ``result.save(path)``, as an object of its own class."""
     import json
@@ -627,6 +737,7 @@ def result_classes() -> dict:
     """Return every result class of the protocol, by name."""
     from gearpump.results.bearing import BearingResult
     from gearpump.results.cavitation import CavitationSweepResult
+    from gearpump.results.detection import CavitationDetectionResult
     from gearpump.results.drag import DragFitResult
     from gearpump.results.dynamics import ModalResult, SweepResult
     from gearpump.results.efficiency_map import EfficiencyMapResult
@@ -640,4 +751,4 @@ def result_classes() -> dict:
     return {cls.__name__: cls for cls in (
         GeometryResult, KinematicsResult, ModalResult, SweepResult, LPResult, LoadsResult,
         MicromotionResult, BearingResult, ValidationResult, DragFitResult, EfficiencyMapResult,
-        CavitationSweepResult)}
+        CavitationSweepResult, CavitationDetectionResult)}

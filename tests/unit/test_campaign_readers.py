@@ -246,8 +246,8 @@ def test_the_rate_must_exist_and_agree(written, tmp_path):
     assert "carries no sample rate" in _refusal(paths[".csv"]).rule
     for suffix in (".wav", ".h5", ".tdms"):
         assert "disagrees" in _refusal(paths[suffix], rate=RATE * (1 + 1e-8)).rule
-        with open_signal(paths[suffix], RATE * (1 + 1e-10), KEY) as sig:  # within 1e-9
-            assert sig.sample_rate == pytest.approx(RATE, rel=1e-12)
+        with open_signal(paths[suffix], RATE * (1 + 1e-10), KEY) as sig:  # within 1e-9: the
+            assert sig.sample_rate == RATE * (1 + 1e-10)        # manifest's, as written
     assert "disagrees" in _refusal(paths[".uff"], rate=RATE * (1 + 1e-4)).rule
     with open_signal(paths[".uff"], RATE * (1 + 1e-6), KEY) as sig:  # UFF: the manifest's
         assert sig.sample_rate == RATE * (1 + 1e-6)

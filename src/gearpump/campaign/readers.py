@@ -24,7 +24,8 @@ What each format gives:
 
 Every failure (unreadable or empty file, a non-finite sample met while streaming, channels of
 unequal length, a column out of range, no rate anywhere, an unknown suffix, a file rate that
-disagrees with the manifest's by more than 1e-9 relative) is one
+disagrees with the manifest's by more than 1e-9 relative; a file rate that agrees gives way
+to the manifest's, so that every format gives the same rate) is one
 :class:`gearpump.errors.InputError` on the caller's key (``runs[3].file``), the file's path as
 value and the rule.
 """
@@ -92,7 +93,9 @@ class SignalFile:
         if manifest_rate is not None and abs(file_rate - manifest_rate) > tolerance * manifest_rate:
             raise self.refuse(f"its sample rate {file_rate:.10g} Hz disagrees with the run's "
                               f"sample_rate {manifest_rate:.10g} Hz")
-        self.sample_rate = float(manifest_rate if prefer_manifest and manifest_rate else file_rate)
+        # agreeing rates: the manifest's, as written (TDMS and UFF store 1/rate, whose inverse
+        # is off in the last digits: the same run must give the same rate in every format)
+        self.sample_rate = float(manifest_rate if manifest_rate else file_rate)
 
     def _check_size(self) -> None:
         if self.n_columns < 1 or self.n_samples < 1:

@@ -22,11 +22,12 @@ from concurrent.futures import BrokenExecutor
 from gearpump import __version__
 from gearpump.cli import bearing, check, demo, dynamics, fit_drag, geometry, loads, lp, modal, validate
 from gearpump.cli import cavitation as cavitation_command
+from gearpump.cli import detect as detect_command
 from gearpump.cli import map as map_command
 from gearpump.errors import InputError, abbreviate
 
 SUBCOMMANDS = (check, geometry, modal, dynamics, fit_drag, lp, loads, bearing, validate, map_command,
-               cavitation_command, demo)
+               cavitation_command, detect_command, demo)
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -58,7 +59,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     for module in SUBCOMMANDS:
         module.register(sub)
-    for command in sub.choices.values():
+    for name, command in sub.choices.items():
+        if name == "cavitation":     # its actions (detect, synth) take --max-time themselves
+            continue
         command.add_argument("--max-time", type=_max_time, default=None, metavar="SECONDS",
                              help="stop with a refusal (exit 2) instead of running longer than "
                                   "this wall time (default: no limit)")

@@ -185,5 +185,50 @@ def cavitation_number(inlet_pressure: float, vapour_pressure: float, density: fl
     return (inlet_pressure - vapour_pressure) / (0.5 * density * u_tip * u_tip)
 
 
+def onset_and_drop(speeds_rpm, cavitating, volumetric_efficiency,
+                   drop_fraction: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
+    r"""Return the cavitation-onset and efficiency-drop speeds of sweeps along their last axis.
+
+    Onset: the first speed at which ``cavitating`` is true. Drop: the first speed above the
+    speed of the chain's maximum :math:`\eta_v` at which
+    :math:`\eta_v < (1 - f)\max\eta_v` (``f = drop_fraction``). NaN entries (points that did
+    not converge) are skipped; NaN in the output means none.
+
+    Parameters
+    ----------
+    speeds_rpm : array_like
+        Increasing speeds (ns,) [rpm].
+    cavitating : array_like
+        Whether each point cavitates (..., ns) [-]: bool, or float 1/0 with NaN for none.
+    volumetric_efficiency : array_like
+        Volumetric efficiency of each point (..., ns) [-]; NaN for none.
+    drop_fraction : float
+        Relative fall below the maximum that marks the drop [-].
+
+    Returns
+    -------
+    onset : ndarray
+        Onset speed (...) [rpm]; NaN where no point cavitates.
+    drop : ndarray
+        Efficiency-drop speed (...) [rpm]; NaN where eta_v never falls that far after its
+        maximum.
+    """
+    speeds = np.asarray(speeds_rpm, dtype=float)
+    cav = np.asarray(cavitating, dtype=float)
+    eta = np.asarray(volumetric_efficiency, dtype=float)
+    if cav.shape != eta.shape or cav.shape[-1:] != speeds.shape:
+        raise ValueError(f"shapes differ: speeds {speeds.shape}, cavitating {cav.shape}, "
+                         f"volumetric efficiency {eta.shape}")
+    hit = np.nan_to_num(cav, nan=0.0) > 0.5
+    onset = np.where(hit.any(axis=-1), speeds[np.argmax(hit, axis=-1)], np.nan)
+    filled = np.where(np.isnan(eta), -np.inf, eta)
+    at_max = np.argmax(filled, axis=-1)
+    peak = np.take_along_axis(filled, at_max[..., None], axis=-1)
+    after = np.arange(speeds.size) > at_max[..., None]
+    below = after & (eta < (1.0 - drop_fraction) * peak)           # NaN compares false
+    drop = np.where(below.any(axis=-1), speeds[np.argmax(below, axis=-1)], np.nan)
+    return onset, drop
+
+
 __all__ = ["CAVITATION_GAS_FRACTION", "cavitation_number", "gas_at_outlet_opening",
-           "gas_fractions", "outlet_openings"]
+           "gas_fractions", "onset_and_drop", "outlet_openings"]

@@ -23,9 +23,10 @@ from gearpump.signals.kurtogram import (
     spectral_kurtosis,
 )
 from gearpump.signals.spectra import WelchAccumulator, band_power
+from gearpump.signals.two_phase import two_phase_fit
 
 __all__ = [
     "ChangePoint", "EnvelopeSpectrum", "Kurtogram", "MomentAccumulator", "SignalError",
     "WelchAccumulator", "ZeroPhaseBandFilter", "band_power", "design_band", "direct_kurtogram",
-    "fast_kurtogram", "impulse_margin", "spectral_kurtosis", "two_segment_fit",
+    "fast_kurtogram", "impulse_margin", "spectral_kurtosis", "two_phase_fit", "two_segment_fit",
 ]

@@ -91,16 +91,20 @@ class _Design:
         return v - (v @ self.q) @ self.q.T
 
     def rss(self, y: np.ndarray, joins: np.ndarray | None = None) -> np.ndarray:
-        """Hinge RSS at each join, from the residuals themselves (no cancellation)."""
+        """Hinge RSS at each join, from the residuals themselves (no cancellation); at a join
+        whose best hinge would fall (``c <= 0``) the rising model is the straight line, so
+        its RSS is the line's (the fit is constrained to a rise, as the test statistic)."""
         if joins is None:
             hp, hh = self.hp, self.hh
         else:
             hp = self.perp(np.maximum(0.0, self.x[None, :] - joins[:, None]))
             hh = np.einsum("ij,ij->i", hp, hp)
         yp = self.perp(y[None, :])[0]
-        c = hp @ yp / hh
+        num = hp @ yp
+        c = num / hh
         r = yp[None, :] - c[:, None] * hp
-        return np.einsum("ij,ij->i", r, r)
+        rising = np.einsum("ij,ij->i", r, r)
+        return np.where(num > 0.0, rising, float(yp @ yp))
 
     def statistic(self, ys: np.ndarray) -> np.ndarray:
         """Max over the grid joins with ``c > 0`` of the hinge-vs-line F, one per row of ys."""

@@ -36,6 +36,7 @@ import numpy as np
 from gearpump.budget import check_time
 from gearpump.config.schema import PumpInput
 from gearpump.errors import ConvergenceError, InputError
+from gearpump.lp.cavitation import onset_and_drop  # re-exported: it was defined here
 
 #: relative fall of eta_v below its maximum over a chain that marks the efficiency drop [-]
 EFFICIENCY_DROP = 0.01
@@ -161,51 +162,6 @@ def sweep_setup(pump: PumpInput, inlet_pressures=None, temperatures=None) -> Swe
         pumps.append(tuple(row))
     return SweepSetup(pumps=tuple(pumps), inlet_pressures=p_in, temperatures=temps,
                       cavitation_model=model, notes=tuple(notes))
-
-
-def onset_and_drop(speeds_rpm, cavitating, volumetric_efficiency,
-                   drop_fraction: float = EFFICIENCY_DROP) -> tuple[np.ndarray, np.ndarray]:
-    r"""The cavitation-onset and efficiency-drop speeds of sweeps along their last axis.
-
-    Onset: the first speed at which ``cavitating`` is true. Drop: the first speed above the
-    speed of the chain's maximum :math:`\eta_v` at which
-    :math:`\eta_v < (1 - f)\max\eta_v` (``f = drop_fraction``). NaN entries (points that did
-    not converge) are skipped; NaN in the output means none.
-
-    Parameters
-    ----------
-    speeds_rpm : array_like
-        Increasing speeds (ns,) [rpm].
-    cavitating : array_like
-        Whether each point cavitates (..., ns) [-]: bool, or float 1/0 with NaN for none.
-    volumetric_efficiency : array_like
-        Volumetric efficiency of each point (..., ns) [-]; NaN for none.
-    drop_fraction : float
-        Relative fall below the maximum that marks the drop [-].
-
-    Returns
-    -------
-    onset : ndarray
-        Onset speed (...) [rpm]; NaN where no point cavitates.
-    drop : ndarray
-        Efficiency-drop speed (...) [rpm]; NaN where eta_v never falls that far after its
-        maximum.
-    """
-    speeds = np.asarray(speeds_rpm, dtype=float)
-    cav = np.asarray(cavitating, dtype=float)
-    eta = np.asarray(volumetric_efficiency, dtype=float)
-    if cav.shape != eta.shape or cav.shape[-1:] != speeds.shape:
-        raise ValueError(f"shapes differ: speeds {speeds.shape}, cavitating {cav.shape}, "
-                         f"volumetric efficiency {eta.shape}")
-    hit = np.nan_to_num(cav, nan=0.0) > 0.5
-    onset = np.where(hit.any(axis=-1), speeds[np.argmax(hit, axis=-1)], np.nan)
-    filled = np.where(np.isnan(eta), -np.inf, eta)
-    at_max = np.argmax(filled, axis=-1)
-    peak = np.take_along_axis(filled, at_max[..., None], axis=-1)
-    after = np.arange(speeds.size) > at_max[..., None]
-    below = after & (eta < (1.0 - drop_fraction) * peak)           # NaN compares false
-    drop = np.where(below.any(axis=-1), speeds[np.argmax(below, axis=-1)], np.nan)
-    return onset, drop
 
 
 # ----------------------------------------------------------------------------- points

@@ -1,0 +1,240 @@
+r"""Onsets over a speed sweep: change points, efficiency drop, lead and intensity (issue 13).
+
+Per channel and temperature group (docs/cavitation-detection.md, §4):
+
+- **incipient onset**: the change point of :math:`\log_{10}` of the band RMS against speed and
+  against the cavitation number :math:`\sigma` (a two-segment fit whose second line may start
+  with a step, robust to one outlier run, with its profile-likelihood confidence interval:
+  :func:`gearpump.signals.two_phase.two_phase_fit`, after Quandt 1958 and Lerman 1980),
+  and of the band kurtosis against speed;
+- **efficiency drop**: the first speed past the maximum of the measured :math:`\eta_v` at which it
+  is below :math:`(1 - f)\max\eta_v`, the definition of the LP sweep (issue 12,
+  :func:`gearpump.lp.cavitation.onset_and_drop`);
+- **lead**: drop speed minus onset speed (and onset :math:`\sigma` minus drop :math:`\sigma`);
+- **intensity index**: band RMS over the reference campaign's at the same speed.
+
+Pure functions of arrays; speeds in rpm as the JSON reports them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from gearpump.lp.cavitation import onset_and_drop
+from gearpump.signals.two_phase import two_phase_fit
+
+#: relative fall of eta_v below its maximum that marks the efficiency drop (as issue 12's sweep)
+EFFICIENCY_DROP = 0.01
+
+#: runs whose temperatures differ by less than this are one group [K]
+TEMPERATURE_GROUPING = 2.0
+
+#: a reference run counts for a temperature group within this [K]
+TEMPERATURE_MATCH = 5.0
+
+#: fewest runs of a group for a change-point fit (3 on each side and one between) [-]
+MIN_RUNS = 7
+
+#: smallest rise of the band RMS above the healthy trend, at the fastest run, that counts as an
+#: onset [dB]: a doubling of the band power. Long records estimate a band RMS to a small
+#: fraction of a dB, so a healthy pump's slightly curved trend is statistically "significant";
+#: 3 dB is above the run-to-run repeatability of vibration levels on a rig (1-2 dB) [dB]
+MIN_RISE_DB = 3.0
+
+#: the same for the band kurtosis (Gaussian 3) [-]
+MIN_KURTOSIS_RISE = 1.0
+
+
+def temperature_groups(temperatures) -> list[np.ndarray]:
+    """Indices of the runs of each temperature group, by increasing temperature."""
+    t = np.asarray(temperatures, dtype=float)
+    order = np.argsort(t, kind="stable")
+    groups, current = [], [order[0]]
+    for i in order[1:]:
+        if t[i] - t[current[0]] < TEMPERATURE_GROUPING:
+            current.append(i)
+        else:
+            groups.append(np.array(current))
+            current = [i]
+    groups.append(np.array(current))
+    return groups
+
+
+def _fit(x, y, alpha, min_rise):
+    """The change point of y against x (sorted), or None where too few runs for a fit; a
+    significant one whose second line ends less than ``min_rise`` above the first line's
+    extension (at the last run) is no onset."""
+    if len(x) < MIN_RUNS:
+        return None
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    cp = two_phase_fit(x, y, alpha=alpha)
+    if cp.found:
+        keep = np.ones(x.size, bool)
+        if cp.outlier_index is not None:
+            keep[cp.outlier_index] = False
+        before = keep & (x <= cp.x0)
+        after = keep & (x > cp.x0)
+        if before.sum() >= 2 and after.sum() >= 2:
+            line1 = np.polyfit(x[before], y[before], 1)
+            line2 = np.polyfit(x[after], y[after], 1)
+            rise = np.polyval(line2, x[-1]) - np.polyval(line1, x[-1])
+        else:
+            rise = np.inf
+        if rise < min_rise:
+            cp = replace(cp, found=False, x0=None, ci_low=None, ci_high=None)
+    return cp
+
+
+def detect_group(speeds_rpm, sigma, band_rms, band_kurtosis, eta_v, alpha: float = 0.05,
+                 drop_fraction: float = EFFICIENCY_DROP) -> dict:
+    r"""Return the onsets, the efficiency drop and the lead of one channel over one group.
+
+    The change points are fitted in logarithmic coordinates: :math:`\log_{10}` of the band
+    RMS against :math:`\log_{10} n` (the levels of a healthy pump grow as a power of the
+    speed, a straight line there) and against :math:`-\log_{10}\sigma`
+    (:math:`\sigma \propto n^{-2}` at one inlet pressure: the same axis, reversed); the band
+    kurtosis against :math:`\log_{10} n`. Onsets and intervals are mapped back to rpm and
+    :math:`\sigma`.
+
+    Parameters
+    ----------
+    speeds_rpm, sigma, band_rms, band_kurtosis, eta_v : array_like
+        Per run of the group: speed [rpm], cavitation number [-], band RMS [channel unit],
+        band kurtosis [-], measured volumetric efficiency [-] (NaN where not measured).
+    alpha : float
+        1 - confidence of the intervals, and the significance level [-].
+    drop_fraction : float
+        Relative fall of eta_v below its maximum that marks the drop [-].
+
+    Returns
+    -------
+    dict
+        ``onset_speed_rpm``, ``onset_confidence_rpm`` ([low, high]), ``onset_cavitation_number``,
+        ``onset_confidence_cavitation_number``, ``onset_speed_rpm_kurtosis``, ``outlier_run``
+        (index in the group's runs as given), ``p_value``, ``efficiency_drop_speed_rpm``,
+        ``lead_rpm``, ``lead_cavitation_number``; None where there is none.
+    """
+    order = np.argsort(speeds_rpm, kind="stable")
+    n = np.asarray(speeds_rpm, float)[order]
+    s = np.asarray(sigma, float)[order]
+    y = np.log10(np.maximum(np.asarray(band_rms, float)[order], 1e-300))
+    kurt = np.asarray(band_kurtosis, float)[order]
+    log_n = np.log10(n)
+    out = {"onset_speed_rpm": None, "onset_confidence_rpm": None, "onset_cavitation_number": None,
+           "onset_confidence_cavitation_number": None, "onset_speed_rpm_kurtosis": None,
+           "outlier_run": None, "p_value": None}
+    cp = _fit(log_n, y, alpha, MIN_RISE_DB / 20.0)
+    if cp is not None:
+        out["p_value"] = float(cp.p_value)
+        if cp.found:
+            out["onset_speed_rpm"] = float(10.0 ** cp.x0)
+            out["onset_confidence_rpm"] = [float(10.0 ** cp.ci_low), float(10.0 ** cp.ci_high)]
+            if cp.outlier_index is not None:
+                out["outlier_run"] = int(order[cp.outlier_index])
+    if np.all(s > 0.0):
+        x_s = -np.log10(s)                          # rising as sigma falls
+        o = np.argsort(x_s, kind="stable")
+        cps = _fit(x_s[o], y[o], alpha, MIN_RISE_DB / 20.0)
+        if cps is not None and cps.found:
+            out["onset_cavitation_number"] = float(10.0 ** -cps.x0)
+            out["onset_confidence_cavitation_number"] = [float(10.0 ** -cps.ci_high),
+                                                         float(10.0 ** -cps.ci_low)]
+    cpk = _fit(log_n, kurt, alpha, MIN_KURTOSIS_RISE)
+    if cpk is not None and cpk.found:
+        out["onset_speed_rpm_kurtosis"] = float(10.0 ** cpk.x0)
+    eta = np.asarray(eta_v, float)[order]
+    drop = None
+    if np.isfinite(eta).sum() >= 3:
+        _, d = onset_and_drop(n, np.zeros(n.size), eta, drop_fraction)
+        drop = None if math.isnan(float(d)) else float(d)
+    out["efficiency_drop_speed_rpm"] = drop
+    out["lead_rpm"] = (None if drop is None or out["onset_speed_rpm"] is None
+                       else drop - out["onset_speed_rpm"])
+    if drop is not None and out["onset_cavitation_number"] is not None:
+        s_drop = float(np.interp(drop, n, s))
+        out["lead_cavitation_number"] = out["onset_cavitation_number"] - s_drop
+    else:
+        out["lead_cavitation_number"] = None
+    return out
+
+
+def intensity_index(speeds_rpm, band_rms, ref_speeds_rpm, ref_band_rms) -> np.ndarray:
+    """Band-RMS ratio to the reference campaign at each speed (log-linear interpolation of the
+    reference over speed; NaN outside the reference's speed range: no extrapolation)."""
+    order = np.argsort(ref_speeds_rpm)
+    rs = np.asarray(ref_speeds_rpm, float)[order]
+    ry = np.log(np.asarray(ref_band_rms, float)[order])
+    n = np.asarray(speeds_rpm, float)
+    inside = (n >= rs[0] - 1e-9) & (n <= rs[-1] + 1e-9)
+    ratio = np.asarray(band_rms, float) / np.exp(np.interp(n, rs, ry))
+    return np.where(inside, ratio, np.nan)
+
+
+# ------------------------------------------------------------------------------ the study
+
+def finite_or_none(v):
+    """A float, or None for NaN/None (JSON null)."""
+    if v is None:
+        return None
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def _first(values):
+    """The smallest of the non-None values with its index, or (None, None)."""
+    best = (None, None)
+    for i, v in enumerate(values):
+        if v is not None and (best[0] is None or v < best[0]):
+            best = (v, i)
+    return best
+
+
+def summarise(groups: list, channels: list, group_temperatures, bands, runs: int,
+              wall_time: float) -> dict:
+    """The ``--json`` keys from the per-group detections ``groups[g][channel]`` (dicts of
+    :func:`gearpump.studies.detection.detect_group`).
+
+    Over several temperature groups a channel's onset is its earliest group onset (the
+    highest speed that is free of cavitation at every tested temperature), with that group's
+    confidence interval, cavitation number and lead; the efficiency drop is the earliest
+    group drop.
+    """
+    out = {k: {} for k in ("onset_speed_rpm", "onset_cavitation_number", "onset_confidence_rpm",
+                           "lead_rpm", "onset_speed_rpm_by_temperature",
+                           "onset_confidence_rpm_by_temperature", "lead_rpm_by_temperature",
+                           "onset_cavitation_number_by_temperature", "onset_speed_rpm_kurtosis",
+                           "lead_cavitation_number", "band_hz")}
+    for k, ch in enumerate(channels):
+        per = [groups[g][ch] for g in range(len(groups))]
+        onset, g_star = _first([d["onset_speed_rpm"] for d in per])
+        out["onset_speed_rpm"][ch] = onset
+        out["onset_confidence_rpm"][ch] = None if g_star is None else per[g_star]["onset_confidence_rpm"]
+        out["onset_cavitation_number"][ch] = (None if g_star is None
+                                              else per[g_star]["onset_cavitation_number"])
+        out["lead_rpm"][ch] = None if g_star is None else per[g_star]["lead_rpm"]
+        out["lead_cavitation_number"][ch] = (None if g_star is None
+                                             else per[g_star]["lead_cavitation_number"])
+        out["onset_speed_rpm_by_temperature"][ch] = [d["onset_speed_rpm"] for d in per]
+        out["onset_confidence_rpm_by_temperature"][ch] = [d["onset_confidence_rpm"] for d in per]
+        out["onset_cavitation_number_by_temperature"][ch] = [d["onset_cavitation_number"]
+                                                             for d in per]
+        out["lead_rpm_by_temperature"][ch] = [d["lead_rpm"] for d in per]
+        out["onset_speed_rpm_kurtosis"][ch] = _first([d["onset_speed_rpm_kurtosis"]
+                                                      for d in per])[0]
+        out["band_hz"][ch] = [float(bands[k][0]), float(bands[k][1])]
+    drops = [groups[g][channels[0]]["efficiency_drop_speed_rpm"] for g in range(len(groups))]
+    out["efficiency_drop_speed_rpm"] = _first(drops)[0]
+    out["efficiency_drop_speed_rpm_by_temperature"] = drops
+    out["temperatures_k"] = [float(t) for t in group_temperatures]
+    out["runs"] = int(runs)
+    out["wall_time_s"] = float(wall_time)
+    return out
+
+
+__all__ = ["EFFICIENCY_DROP", "MIN_KURTOSIS_RISE", "MIN_RISE_DB", "MIN_RUNS",
+           "TEMPERATURE_GROUPING", "TEMPERATURE_MATCH",
+           "detect_group", "finite_or_none", "intensity_index", "summarise", "temperature_groups"]
