@@ -124,3 +124,22 @@ def test_band_choice_above_the_edge():
     assert choose_band(kg, 16e3, 50e3) == pytest.approx((50e3 / 3, 100e3 / 3))
     low, high = choose_band(kg, 45e3, 50e3)                 # nothing above: the fallback
     assert (low, high) == (25e3, 45e3)
+
+
+def test_growth_band_picks_the_band_that_rises_above_its_trend():
+    """Five runs whose spectra grow as n^2 everywhere, the fastest with an extra resonance
+    at 30 kHz: the band holding it is chosen, not the most impulsive one of the kurtogram."""
+    from gearpump.detection.bands import growth_band
+    from gearpump.signals.kurtogram import Kurtogram
+
+    f = np.linspace(0.0, 50e3, 2049)
+    speeds = np.array([1000.0, 2000.0, 3000.0, 4000.0, 5000.0])
+    psds = np.array([(n / 1000.0) ** 2 * np.ones_like(f) for n in speeds])
+    psds[4] += 50.0 * np.exp(-0.5 * ((f - 30e3) / 500.0) ** 2)
+    levels = np.array([0.0, 1.0, math.log2(3.0), 2.0])
+    kurt = np.zeros((4, 12))
+    kurt[3] = np.repeat([0.0, 0.0, 1.0, 9.0], 3)          # most impulsive: 37.5-50 kHz
+    kg = Kurtogram(levels=levels, kurtosis=kurt, sample_rate=100e3)
+    band = growth_band(kg, f, psds, speeds, worst=4, healthy=np.array([0, 1, 2]), edge=5e3,
+                       min_width=1e3)
+    assert band[0] <= 30e3 <= band[1] and band[1] - band[0] <= 12.5e3 + 1e-6

@@ -52,6 +52,10 @@ DOCUMENTED = (
     # issue 12
     "fluid/mixture.py", "lp/cavitation.py", "results/cavitation.py", "studies/cavitation.py",
     "config/suction_schema.py",
+    # issue 13
+    "signals/spectra.py", "signals/bandpass.py", "signals/envelope.py", "signals/kurtogram.py",
+    "signals/changepoint.py", "signals/two_phase.py", "campaign/manifest.py",
+    "detection/synthetic.py", "detection/synthetic_sources.py",
 )
 
 SECTION = re.compile(r"^(?P<title>[A-Z][A-Za-z ]+)\n-{3,}\n", re.MULTILINE)

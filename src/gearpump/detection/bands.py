@@ -100,5 +100,65 @@ def choose_band(kurtogram, edge: float, nyquist: float) -> tuple[float, float]:
 # ------------------------------------------------------------------------------ detection
 
 
-__all__ = ["HARMONIC_PROMINENCE", "MAX_HARMONIC", "choose_band", "harmonic_edge",
+def growth_band(kurtogram, frequency, psds, speeds, worst: int, healthy, edge: float,
+                min_width: float) -> tuple[float, float]:
+    r"""Return the kurtogram band whose power rises most above its healthy trend.
+
+    Candidates: the bands of the fast kurtogram's grid with their lower edge at or above
+    ``edge`` (:func:`harmonic_edge`), below 0.9 Nyquist and at least ``min_width`` wide (two
+    mesh periods of the fastest run: a band then always holds two or more harmonics, and
+    their sweep through it as the speed rises stays smooth). For each, the band power
+    :math:`P_b` of every run from its Welch spectrum; a power law
+    :math:`\log P_b = a + b \log n` fitted over the ``healthy`` runs (the slowest of the
+    group of the run with the lowest cavitation number); the score is
+    :math:`\log P_b - (a + b\log n)` at the run ``worst``. At developed cavitation the most
+    *impulsive* band (the kurtogram's maximum) is often one with little energy, above every
+    resonance, where the onset shows late; the band that *grows* most is the resonance the
+    collapses excite (docs/cavitation-detection.md, §3).
+
+    Parameters
+    ----------
+    kurtogram : gearpump.signals.kurtogram.Kurtogram
+        The band grid (of the run ``worst``).
+    frequency : ndarray
+        Welch frequencies [Hz].
+    psds : ndarray
+        Welch spectra of every run of one channel (runs, frequencies) [unit^2/Hz].
+    speeds : ndarray
+        Run speeds [any unit].
+    worst : int
+        The run with the lowest cavitation number [-].
+    healthy : ndarray
+        Indices of the runs of the trend, at least 3 [-].
+    edge : float
+        Lowest admissible lower edge [Hz].
+    min_width : float
+        Narrowest admissible band [Hz].
+
+    Returns
+    -------
+    tuple of float
+        (low, high) [Hz]; :func:`choose_band`'s fallback where no band qualifies.
+    """
+    f = np.asarray(frequency, dtype=float)
+    nyquist = 0.5 * float(kurtogram.sample_rate)
+    log_n = np.log10(np.asarray(speeds, dtype=float))
+    best = None
+    for low, high, kurt in kurtogram_bands(kurtogram):
+        if low < edge or low >= 0.9 * nyquist or high - low < min_width - 1e-9:
+            continue
+        inside = (f >= low) & (f < high)
+        if inside.sum() < 2:
+            continue
+        power = np.maximum(np.asarray(psds, dtype=float)[:, inside].sum(axis=1), 1e-300)
+        line = np.polyfit(log_n[healthy], np.log10(power[healthy]), 1)
+        score = float(np.log10(power[worst]) - np.polyval(line, log_n[worst]))
+        if best is None or (score, kurt) > (best[0], best[3]):
+            best = (score, low, high, kurt)
+    if best is None:
+        return choose_band(kurtogram, edge, nyquist)
+    return float(best[1]), float(min(best[2], 0.98 * nyquist))
+
+
+__all__ = ["HARMONIC_PROMINENCE", "MAX_HARMONIC", "choose_band", "growth_band", "harmonic_edge",
            "kurtogram_bands"]

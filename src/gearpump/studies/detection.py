@@ -36,9 +36,10 @@ import xarray as xr
 from gearpump.campaign.manifest import CampaignInput, RunInput, load_campaign
 from gearpump.campaign.readers import check_columns, open_signal
 from gearpump.config.loader import load_pump_file
-from gearpump.detection.bands import choose_band, harmonic_edge
+from gearpump.detection.bands import choose_band, growth_band, harmonic_edge
 from gearpump.detection.onsets import (
     EFFICIENCY_DROP,
+    TEMPERATURE_GROUPING,
     TEMPERATURE_MATCH,
     detect_group,
     finite_or_none,
@@ -81,6 +82,11 @@ class DetectionSettings:
         1 - confidence of the change-point intervals and the significance level [-].
     drop_fraction : float
         Relative fall of eta_v that marks the efficiency drop [-].
+    band_selection : str
+        Default band of a channel (docs/cavitation-detection.md §3): ``"growth"``, the
+        kurtogram band above the mesh harmonics whose power rises most above its healthy
+        trend at the lowest-sigma run (:func:`gearpump.detection.bands.growth_band`), or
+        ``"kurtosis"``, the most impulsive one (:func:`~gearpump.detection.bands.choose_band`).
     """
 
     band: tuple[float, float] | None = None
@@ -91,6 +97,7 @@ class DetectionSettings:
     kurtogram_samples: int = 1 << 17
     alpha: float = 0.05
     drop_fraction: float = EFFICIENCY_DROP
+    band_selection: str = "growth"
 
 
 @dataclass(frozen=True)
@@ -251,11 +258,23 @@ def campaign_features(campaign: CampaignInput, pump, settings: DetectionSettings
             bands = tuple((low, high) for _ in channels)
         else:
             chosen = []
+            speeds = np.array([r.speed for r in campaign.runs])
+            top = int(np.argmax(speeds))
+            temps = np.array([r.temperature for r in campaign.runs])
+            group = np.flatnonzero(np.abs(temps - temps[worst]) < TEMPERATURE_GROUPING)
+            group = group[np.argsort(speeds[group], kind="stable")]
+            healthy = group[:max(3, group.size // 3)]
             for k in range(len(channels)):
-                top = int(np.argmax([r.speed for r in campaign.runs]))
                 edge = harmonic_edge(first[top]["frequency"], first[top]["psd"][k],
                                      conditions[top]["mesh_hz"])
-                chosen.append(choose_band(first[worst]["kurtograms"][k], edge, 0.5 * fs))
+                kurtogram = first[worst]["kurtograms"][k]
+                if settings.band_selection == "kurtosis" or group.size < 4:
+                    chosen.append(choose_band(kurtogram, edge, 0.5 * fs))
+                else:
+                    psds = np.array([f["psd"][k] for f in first])
+                    chosen.append(growth_band(kurtogram, first[0]["frequency"], psds, speeds,
+                                              worst, healthy, edge,
+                                              2.0 * conditions[top]["mesh_hz"]))
             bands = tuple(chosen)
     second = _map(second_pass, [(r, channels, bands, settings) for r in campaign.runs],
                   workers, progress, "bands")
