@@ -62,6 +62,7 @@ nav:
       - Chapter 2 sweep, modes and Campbell: tutorials/ch2_sweep_campbell.md
       - LP point, loads and micromotion: tutorials/lp_loads_micromotion.md
       - Clearance study with pump.replace: tutorials/clearance_study.md
+      - Cavitation detection from measurement files: tutorials/cavitation_detection.md
   - Theory:
       - The pump file: pump-file.md
       - Gear-pair geometry: geometry.md
@@ -72,6 +73,8 @@ nav:
       - Lumped-parameter fluid model: lp-model.md
       - Cavitation and aeration: cavitation.md
       - "Cavitation: bulk-modulus reference points": _bulk_modulus_reference.md
+      - Cavitation detection from measurements: cavitation-detection.md
+      - "Cavitation detection: the synthetic campaign": _synthetic_campaign_model.md
       - Volumetric efficiency and loss budget: efficiency.md
       - Journal bearings: bearings.md
       - Pressure loads: loads.md

@@ -22,7 +22,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 TUTORIALS = ROOT / "docs" / "tutorials"
 TUTORIAL_NAMES = ("geometry_new_pump", "ch2_sweep_campbell", "lp_loads_micromotion",
-                  "clearance_study")
+                  "clearance_study", "cavitation_detection")
 
 
 def run_tutorial(name: str, tmp_path_factory) -> dict:
@@ -164,6 +164,23 @@ def test_clearance_study_trends(tutorial):
     assert ns["clearances_um"][1] == 20 and ns["clearances_um"][3] == 40
     assert 2.0 < leak[3] / leak[1] < 8.0
     assert ns["refusal"].startswith("casing.radial_clearance") and "must be > 0" in ns["refusal"]
+
+
+def test_cavitation_detection_finds_the_known_onset(tutorial):
+    """The tutorial's claims: the collapse channels find the synthetic campaign's inception
+    within one speed step at both temperatures, earlier in hot oil, with a lead over the
+    efficiency drop, and the cavitating campaign is far louder than its healthy twin."""
+    ns = tutorial("cavitation_detection")
+    s, truth = ns["s"], ns["truth"]
+    step = ns["speeds_rpm"][1] - ns["speeds_rpm"][0]
+    for ch in ("acc", "hyd", "p_in"):
+        found = s["onset_speed_rpm_by_temperature"][ch]
+        for f, t in zip(found, truth["inception_speed_rpm"]):
+            assert f is not None and abs(f - t) <= step
+        assert found[1] < found[0]
+        assert s["lead_rpm"][ch] > 0
+    assert ns["intensity_max"] > 10.0
+    assert {p.name for p in ns["written"]} >= {"band_rms.png", "kurtogram.png", "intensity.png"}
 
 
 def test_mkdocs_build_strict(tmp_path):

@@ -14,7 +14,7 @@ def test_a_step_lies_between_the_two_points_around_it():
     y = 0.1 * x + np.where(x > 11.5, 3.0, 0.0)          # a step of 3 between x = 11 and 12
     cp = two_phase_fit(x, y, robust=False)
     assert cp.found and 11.0 <= cp.x0 <= 12.0
-    assert cp.ci_low == 11.0 and cp.ci_high == 12.0      # no noise: only that split
+    assert cp.ci_low == 10.0 and cp.ci_high == 12.0      # no noise: that split, one point below
     assert cp.slope_before == pytest.approx(0.1) and cp.slope_after == pytest.approx(0.1)
 
 

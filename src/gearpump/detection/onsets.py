@@ -2,11 +2,11 @@ r"""Onsets over a speed sweep: change points, efficiency drop, lead and intensit
 
 Per channel and temperature group (docs/cavitation-detection.md, §4):
 
-- **incipient onset**: the change point of :math:`\log_{10}` of the band RMS against speed and
-  against the cavitation number :math:`\sigma` (a two-segment fit whose second line may start
-  with a step, robust to one outlier run, with its profile-likelihood confidence interval:
-  :func:`gearpump.signals.two_phase.two_phase_fit`, after Quandt 1958 and Lerman 1980),
-  and of the band kurtosis against speed;
+- **incipient onset**: where :math:`\log_{10}` of the band RMS against :math:`\log_{10}` of the
+  speed (and against :math:`-\log_{10}\sigma`) leaves its healthy trend for two runs in a row
+  (:func:`departure`), confirmed by the two-phase test against one line
+  (:func:`gearpump.signals.two_phase.two_phase_fit`, after Quandt 1958 and Hinkley 1969), and
+  the band kurtosis likewise;
 - **efficiency drop**: the first speed past the maximum of the measured :math:`\eta_v` at which it
   is below :math:`(1 - f)\max\eta_v`, the definition of the LP sweep (issue 12,
   :func:`gearpump.lp.cavitation.onset_and_drop`);
@@ -22,6 +22,7 @@ import math
 from dataclasses import replace
 
 import numpy as np
+import scipy.stats
 
 from gearpump.lp.cavitation import onset_and_drop
 from gearpump.signals.two_phase import two_phase_fit
@@ -63,30 +64,101 @@ def temperature_groups(temperatures) -> list[np.ndarray]:
     return groups
 
 
+#: smallest residual scatter of the healthy trend [log10 units]: 0.1 dB, the repeatability of a
+#: band level estimated from a long record (a perfect line would flag any wiggle) [-]
+TREND_SCATTER_FLOOR = 0.1 / 20.0
+
+
+def departure(x, y, alpha: float, min_rise: float):
+    r"""Return the first departure of sorted ``y`` from the straight line of the points before.
+
+    For each run :math:`k \ge 3`, the line fitted on runs :math:`0..k-1` (the healthy trend)
+    predicts run :math:`k`; run :math:`k` departs when it lies above the prediction by more
+    than both ``min_rise`` and the one-sided :math:`1-lpha` prediction bound
+    :math:`t_{k-2}\,s\sqrt{1 + h_k}` (:math:`s` the trend's residual scatter, at least
+    :data:`TREND_SCATTER_FLOOR`; :math:`h_k` the leverage of :math:`x_k`), and so does the run
+    after it (one outlier run is not an onset). The onset lies between runs :math:`k-1` and
+    :math:`k`: where the trend meets the line through the first two departing runs, clipped to
+    that interval (their midpoint without a second run).
+
+    Parameters
+    ----------
+    x, y : ndarray
+        Sorted abscissae and ordinates [any units].
+    alpha : float
+        One-sided level of the prediction bound [-].
+    min_rise : float
+        Smallest departure [unit of y].
+
+    Returns
+    -------
+    tuple or None
+        ``(x0, x_{k-1}, x_k)`` or None where no run departs.
+    """
+    n = x.size
+    for k in range(3, n):
+        a, b, scatter, mean, sxx, used = _trend(x[:k], y[:k])
+        t = scipy.stats.t.ppf(1.0 - alpha, max(used - 2, 1))
+        test = np.arange(k, min(k + 2, n))             # this run and the one after
+        lever = 1.0 / used + (x[test] - mean) ** 2 / sxx
+        bound = np.maximum(min_rise, t * scatter * np.sqrt(1.0 + lever))
+        excess = y[test] - (a + b * x[test])
+        if not np.all(excess > bound):
+            continue                      # on the trend, or one run above it and the next back
+        lo, hi = x[k - 1], x[k]
+        if k + 1 < n and x[k + 1] > x[k]:
+            slope = (y[k + 1] - y[k]) / (x[k + 1] - x[k])
+            if slope != b:
+                meet = (y[k] - slope * x[k] - a) / (b - slope)
+                return float(np.clip(meet, lo, hi)), float(lo), float(hi)
+        return float(0.5 * (lo + hi)), float(lo), float(hi)
+    return None
+
+
+def _trend(xs, ys):
+    """The healthy trend of ``xs, ys``: its line, residual scatter (floored), the mean and the
+    spread of its abscissae and the number of points used; one outlier left out when its
+    studentised deleted residual exceeds the Bonferroni quantile at 0.1 % (Cook & Weisberg
+    1982, as :func:`gearpump.signals.two_phase.two_phase_fit`)."""
+    keep = np.ones(xs.size, bool)
+    if xs.size >= 5:
+        worst, worst_stat = None, 0.0
+        for i in range(xs.size):
+            m = np.arange(xs.size) != i
+            b, a = np.polyfit(xs[m], ys[m], 1)
+            r = ys[m] - (a + b * xs[m])
+            dof = xs.size - 3
+            spread = max(math.sqrt(float(r @ r) / dof), TREND_SCATTER_FLOOR)
+            xm = xs[m]
+            lever = 1.0 / xm.size + (xs[i] - xm.mean()) ** 2 / float(np.sum((xm - xm.mean()) ** 2))
+            stat = abs(ys[i] - (a + b * xs[i])) / (spread * math.sqrt(1.0 + lever))
+            if stat > worst_stat:
+                worst, worst_stat = i, stat
+        if worst_stat > scipy.stats.t.ppf(1.0 - 0.001 / (2 * xs.size), xs.size - 3):
+            keep[worst] = False
+    xk, yk = xs[keep], ys[keep]
+    b, a = np.polyfit(xk, yk, 1)
+    r = yk - (a + b * xk)
+    dof = xk.size - 2
+    scatter = math.sqrt(float(r @ r) / dof) if dof > 0 else 0.0
+    return (a, b, max(scatter, TREND_SCATTER_FLOOR), float(xk.mean()),
+            float(np.sum((xk - xk.mean()) ** 2)), int(xk.size))
+
+
 def _fit(x, y, alpha, min_rise):
-    """The change point of y against x (sorted), or None where too few runs for a fit; a
-    significant one whose second line ends less than ``min_rise`` above the first line's
-    extension (at the last run) is no onset."""
+    """The onset of sorted y against x: a departure from the healthy trend
+    (:func:`departure`) confirmed by the two-phase test (p < alpha against one line), or
+    None where too few runs for a fit."""
     if len(x) < MIN_RUNS:
         return None
     x = np.asarray(x, float)
     y = np.asarray(y, float)
     cp = two_phase_fit(x, y, alpha=alpha)
-    if cp.found:
-        keep = np.ones(x.size, bool)
-        if cp.outlier_index is not None:
-            keep[cp.outlier_index] = False
-        before = keep & (x <= cp.x0)
-        after = keep & (x > cp.x0)
-        if before.sum() >= 2 and after.sum() >= 2:
-            line1 = np.polyfit(x[before], y[before], 1)
-            line2 = np.polyfit(x[after], y[after], 1)
-            rise = np.polyval(line2, x[-1]) - np.polyval(line1, x[-1])
-        else:
-            rise = np.inf
-        if rise < min_rise:
-            cp = replace(cp, found=False, x0=None, ci_low=None, ci_high=None)
-    return cp
+    found = departure(x, y, alpha, min_rise) if cp.p_value < alpha else None
+    if found is None:
+        return replace(cp, found=False, x0=None, ci_low=None, ci_high=None)
+    x0, lo, hi = found
+    return replace(cp, found=True, x0=x0, ci_low=lo, ci_high=hi)
 
 
 def detect_group(speeds_rpm, sigma, band_rms, band_kurtosis, eta_v, alpha: float = 0.05,

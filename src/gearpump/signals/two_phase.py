@@ -17,7 +17,8 @@ The change point is where the lines meet, clipped to :math:`[x_k, x_{k+1}]` (the
 :math:`\bar x_k` when they do not meet there); its :math:`1-\alpha` interval runs from
 :math:`x_k` of the earliest to :math:`x_{k+1}` of the latest split in the profile set
 :math:`\{k : \mathrm{RSS}_k \le \mathrm{RSS}_\min (1 + F_{1, n-4; 1-\alpha}/(n-4))\}`
-(Lerman 1980, Appl. Stat. 29, 77-84, the same threshold as the hinge's).
+(Lerman 1980, Appl. Stat. 29, 77-84, the same threshold as the hinge's), widened by one point
+below: the last point the first line keeps may already have left it by less than the noise.
 
 Significance against one straight line: :math:`F = ((\mathrm{RSS}_1 - \mathrm{RSS}_k)/2)/
 (\mathrm{RSS}_k/(n-4))` maximised over the rising splits, with a Monte-Carlo p-value under
@@ -204,7 +205,9 @@ def two_phase_fit(x, y, min_side: int = 3, alpha: float = 0.05, robust: bool = T
     threshold = rss[j] * (1.0 + scipy.stats.f.ppf(1.0 - alpha, 1, n - 4) / (n - 4))
     inside = np.flatnonzero(rss <= threshold)
     k_lo, k_hi = min_side + int(inside.min()), min_side + int(inside.max())
-    return ChangePoint(True, x0 * scale + centre, float(xk[k_lo - 1] * scale + centre),
+    # one point lower: the last point of the first line may already have left it by less than
+    # the noise (it cannot be told from the line), so the change may lie before it
+    return ChangePoint(True, x0 * scale + centre, float(xk[max(k_lo - 2, 0)] * scale + centre),
                        float(xk[k_hi] * scale + centre), float(b1 / scale), float(b2 / scale),
                        p_value, original, float(rss[j]))
 
