@@ -143,3 +143,20 @@ def test_growth_band_picks_the_band_that_rises_above_its_trend():
     band = growth_band(kg, f, psds, speeds, worst=4, healthy=np.array([0, 1, 2]), edge=5e3,
                        min_width=1e3)
     assert band[0] <= 30e3 <= band[1] and band[1] - band[0] <= 12.5e3 + 1e-6
+
+
+def test_one_loud_run_is_no_onset_two_in_a_row_are():
+    from gearpump.detection.onsets import departure
+
+    x = np.log10(np.linspace(1000.0, 6000.0, 21))
+    y = 1.5 * x + 0.002 * np.sin(7 * x)
+    one = y.copy()
+    one[10] += 0.3                                      # +6 dB on one run, then back on trend
+    assert departure(x, one, 0.05, 3.0 / 20) is None
+    two = y.copy()
+    two[18:] += 0.3                                     # the last three runs 6 dB up
+    x0, lo, hi = departure(x, two, 0.05, 3.0 / 20)
+    assert (lo, hi) == (x[17], x[18]) and lo <= x0 <= hi
+    small = y.copy()
+    small[15:] += 0.1                                   # 2 dB: below the effect floor
+    assert departure(x, small, 0.05, 3.0 / 20) is None
