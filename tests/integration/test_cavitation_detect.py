@@ -83,6 +83,8 @@ def test_onset_within_one_speed_step_for_each_channel_and_temperature(campaign, 
             assert abs(found - n_true) <= STEP_RPM, (ch, j, found, n_true)
             lo, hi = s["onset_confidence_rpm_by_temperature"][ch][j]
             assert lo <= found <= hi and hi - lo <= 3 * STEP_RPM
+        hot, cold = s["onset_speed_rpm_by_temperature"][ch][1], s["onset_speed_rpm_by_temperature"][ch][0]
+        assert hot < cold                                  # hot oil cavitates earlier
     # the outlet transducer: nothing before the developed onset (ripple growth only)
     for j, n_dev in enumerate(truth["developed_speed_rpm"]):
         found = s["onset_speed_rpm_by_temperature"]["p_out"][j]
