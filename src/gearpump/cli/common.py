@@ -100,3 +100,16 @@ def show_progress() -> bool:
 
 
 __all__ = ["InputError", "add_pump_arguments", "load_pump", "print_json", "show_progress"]
+
+
+def max_time(text: str) -> float:
+    """The ``--max-time`` argument: a positive number of seconds (argparse type)."""
+    import argparse
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number of seconds")
+    return value

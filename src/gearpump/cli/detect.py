@@ -5,10 +5,9 @@ synthetic campaign to try it on."""
 
 from __future__ import annotations
 
-import argparse
 import math
 
-from gearpump.cli.common import check_output_path, print_json_with_files, show_progress
+from gearpump.cli.common import check_output_path, max_time, print_json_with_files, show_progress
 from gearpump.errors import InputError
 from gearpump.parallel import all_cores
 
@@ -98,20 +97,10 @@ def register(subparsers):
     s.add_argument("--json", action="store_true", help="machine-readable output (SI keys)")
     s.set_defaults(run=run_synth)
     for p in (d, s):
-        p.add_argument("--max-time", type=_max_time, default=None, metavar="SECONDS",
+        p.add_argument("--max-time", type=max_time, default=None, metavar="SECONDS",
                        help="stop with a refusal (exit 2) instead of running longer than this "
                             "wall time (default: no limit)")
     group.set_defaults(run=None)
-
-
-def _max_time(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number of seconds")
-    return value
 
 
 def _workers(value) -> int:

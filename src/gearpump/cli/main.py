@@ -24,6 +24,7 @@ from gearpump.cli import bearing, check, demo, dynamics, fit_drag, geometry, loa
 from gearpump.cli import cavitation as cavitation_command
 from gearpump.cli import detect as detect_command
 from gearpump.cli import map as map_command
+from gearpump.cli.common import max_time
 from gearpump.errors import InputError, abbreviate
 
 SUBCOMMANDS = (check, geometry, modal, dynamics, fit_drag, lp, loads, bearing, validate, map_command,
@@ -40,18 +41,6 @@ class OneLineParser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def _max_time(text: str) -> float:
-    import math
-
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number of seconds")
-    return value
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
         prog="gearpump", description="Performance of external gear pumps.")
@@ -62,7 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name, command in sub.choices.items():
         if name == "cavitation":     # its actions (detect, synth) take --max-time themselves
             continue
-        command.add_argument("--max-time", type=_max_time, default=None, metavar="SECONDS",
+        command.add_argument("--max-time", type=max_time, default=None, metavar="SECONDS",
                              help="stop with a refusal (exit 2) instead of running longer than "
                                   "this wall time (default: no limit)")
     return parser

@@ -184,6 +184,40 @@ def _interval(design, grid_rss, f, join, threshold):
     return ends[0], ends[1]
 
 
+def checked_xy(x, y, min_side, alpha, n_null) -> tuple[np.ndarray, np.ndarray]:
+    """Return ``x, y`` as float arrays, or refuse the arguments a change-point fit shares.
+
+    Parameters
+    ----------
+    x, y : array_like
+        Abscissae and ordinates [any units]: 1-D, of one length, finite.
+    min_side : int
+        Fewest points on each side [-], an integer >= 2.
+    alpha : float
+        Level [-], in (0, 1).
+    n_null : int
+        Monte-Carlo draws [-], an integer >= 19.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``x, y`` as float64 [any units].
+    """
+    x = np.asarray(x, dtype=np.float64)
+    y = np.asarray(y, dtype=np.float64)
+    if x.ndim != 1 or x.shape != y.shape:
+        raise SignalError("x", f"shape {x.shape} vs {y.shape}", "give 1-D x and y of one length")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        raise SignalError("y", "non-finite value", "give finite x and y")
+    if int(min_side) != min_side or min_side < 2:
+        raise SignalError("min_side", min_side, "must be an integer >= 2")
+    if not 0.0 < alpha < 1.0:
+        raise SignalError("alpha", alpha, "must lie in (0, 1)")
+    if int(n_null) != n_null or n_null < 19:
+        raise SignalError("n_null", n_null, "must be an integer >= 19 (a p-value below 0.05)")
+    return x, y
+
+
 def two_segment_fit(x, y, min_side: int = 3, alpha: float = 0.05, robust: bool = True, *,
                     grid_points: int = 401, n_null: int = 4999, seed: int = 0) -> ChangePoint:
     r"""Fit a continuous two-segment line and test it against a straight line.
@@ -217,20 +251,9 @@ def two_segment_fit(x, y, min_side: int = 3, alpha: float = 0.05, robust: bool =
     ChangePoint
         The join, its interval, the slopes, the p-value, the outlier and the RSS.
     """
-    x = np.asarray(x, dtype=np.float64)
-    y = np.asarray(y, dtype=np.float64)
-    if x.ndim != 1 or x.shape != y.shape:
-        raise SignalError("x", f"shape {x.shape} vs {y.shape}", "give 1-D x and y of one length")
-    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
-        raise SignalError("y", "non-finite value", "give finite x and y")
-    if int(min_side) != min_side or min_side < 2:
-        raise SignalError("min_side", min_side, "must be an integer >= 2")
-    if not 0.0 < alpha < 1.0:
-        raise SignalError("alpha", alpha, "must lie in (0, 1)")
+    x, y = checked_xy(x, y, min_side, alpha, n_null)
     if int(grid_points) != grid_points or grid_points < 1:
         raise SignalError("grid_points", grid_points, "must be an integer >= 1")
-    if int(n_null) != n_null or n_null < 19:
-        raise SignalError("n_null", n_null, "must be an integer >= 19 (a p-value below 0.05)")
     grid_points = int(grid_points)
     least = max(2 * int(min_side) + 1, 6)
     if x.size < least:

@@ -37,7 +37,7 @@ import numpy as np
 import scipy.stats
 
 from gearpump.signals._blocks import SignalError
-from gearpump.signals.changepoint import OUTLIER_LEVEL, ChangePoint
+from gearpump.signals.changepoint import OUTLIER_LEVEL, ChangePoint, checked_xy
 
 
 def _line_fits(x: np.ndarray, ys: np.ndarray, k: int):
@@ -152,18 +152,7 @@ def two_phase_fit(x, y, min_side: int = 3, alpha: float = 0.05, robust: bool = T
         slopes of the two lines (``slope_before``, ``slope_after``), the p-value, the outlier
         (index in the caller's order) and the RSS.
     """
-    x = np.asarray(x, dtype=np.float64)
-    y = np.asarray(y, dtype=np.float64)
-    if x.ndim != 1 or x.shape != y.shape:
-        raise SignalError("x", f"shape {x.shape} vs {y.shape}", "give 1-D x and y of one length")
-    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
-        raise SignalError("y", "non-finite value", "give finite x and y")
-    if int(min_side) != min_side or min_side < 2:
-        raise SignalError("min_side", min_side, "must be an integer >= 2")
-    if not 0.0 < alpha < 1.0:
-        raise SignalError("alpha", alpha, "must lie in (0, 1)")
-    if int(n_null) != n_null or n_null < 19:
-        raise SignalError("n_null", n_null, "must be an integer >= 19 (a p-value below 0.05)")
+    x, y = checked_xy(x, y, min_side, alpha, n_null)
     min_side = int(min_side)
     least = 2 * min_side + 1
     if x.size < least:
