@@ -191,6 +191,22 @@ def test_cli_refuses_a_bad_manifest_in_one_line(campaign, tmp_path, capsys):
     assert code == 2 and err.count("\n") == 1 and err.startswith("error: runs[0].speed = ")
 
 
+def test_model_beside_the_measurement(tmp_path):
+    """--model on: the LP cavitation sweep at the campaign's pressures, temperature groups and
+    speeds is kept beside the measurement (its flow ratio drawn on the efficiency figure)."""
+    pump = str(files("gearpump.data").joinpath("examples/ch3_table6.toml"))
+    gp.synthesize_campaign(tmp_path / "m", pump, onset_speed=3200 * math.pi / 30,
+                           speeds=np.array([2000.0, 3000.0, 4000.0]) * math.pi / 30,
+                           temperatures=(313.15,), duration=0.1, sample_rate=20e3)
+    result = gp.detect_cavitation(tmp_path / "m" / "wav" / "campaign.toml", model="on")
+    s, ds = result.summary(), result.dataset
+    ratio = ds["model_flow_ratio"].values
+    assert ratio.shape == (1, 3) and np.all((ratio > 0.8) & (ratio < 1.0))
+    assert ds["model_speed"].values.tolist() == pytest.approx([2000.0, 3000.0, 4000.0])
+    assert len(s["model_onset_speed_rpm_by_temperature"]) == 1
+    assert "efficiency.png" in {p.name for p in result.plot_files(tmp_path / "f")}
+
+
 def test_cli_synth_writes_a_campaign(tmp_path, capsys):
     code = main(["cavitation", "synth", str(tmp_path / "s"), "--speeds", "1000:3000:3",
                  "--temperatures", "40degC", "--duration", "0.1s", "--sample-rate", "20kHz",

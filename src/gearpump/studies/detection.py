@@ -465,21 +465,30 @@ def detect_cavitation(path, reference=None, settings: DetectionSettings | None =
                                 bands=feats.bands)
     modelled = None
     if model == "on" or (model == "auto" and pump.oil.cavitation_model != "none"):
-        modelled = model_sweep(pump, campaign)
+        modelled = model_sweep(pump, campaign, workers)
     return detection_result(feats, ref, settings, modelled, wall_time=time.perf_counter() - t0)
 
 
-def model_sweep(pump, campaign: CampaignInput):
-    """The LP cavitation sweep (issue 12) at the campaign's mean inlet pressure, its
-    temperature groups and its speeds (at most 23, evenly spread over the campaign's range)."""
+#: angular step of the LP model beside the measurement [deg] and its most speeds [-]
+MODEL_STEP_DEG, MODEL_SPEEDS = 1.0, 12
+
+
+def model_sweep(pump, campaign: CampaignInput, workers: int = 1):
+    """The LP cavitation sweep (issue 12) at the campaign's mean inlet and outlet pressures,
+    its temperature groups and up to :data:`MODEL_SPEEDS` speeds spread evenly over its range,
+    at a :data:`MODEL_STEP_DEG` step (the overlay is a trend beside the measurement)."""
     from gearpump.studies.cavitation import run_cavitation_sweep
 
     speeds = np.array([r.speed * 30 / math.pi for r in campaign.runs])
     temps = [float(np.mean([campaign.runs[i].temperature for i in g]))
              for g in temperature_groups([r.temperature for r in campaign.runs])]
-    grid = np.linspace(speeds.min(), speeds.max(), min(23, max(3, np.unique(speeds).size)))
+    grid = np.linspace(speeds.min(), speeds.max(),
+                       min(MODEL_SPEEDS, max(3, np.unique(speeds).size)))
     p_in = float(np.mean([r.inlet_pressure for r in campaign.runs]))
-    return run_cavitation_sweep(pump, grid, [p_in], temps)
+    p_out = float(np.mean([r.outlet_pressure for r in campaign.runs]))
+    pump = pump.replace({"operating.outlet_pressure": f"{p_out:.6f} Pa",
+                         "kinematics.angular_step": f"{MODEL_STEP_DEG:g} deg"})
+    return run_cavitation_sweep(pump, grid, [p_in], temps, workers=workers)
 
 
 __all__ = ["CampaignFeatures", "DetectionSettings", "PumpTraits", "campaign_features",
