@@ -33,8 +33,15 @@ def _validation(pump):
                                   micromotion=False)
 
 
+def _detection(folder):
+    gp.synthesize_campaign(folder, LP_PUMP, onset_speed=3200 * np.pi / 30,
+                           speeds=np.linspace(1000.0, 6000.0, 8) * np.pi / 30,
+                           temperatures=(313.15,), duration=0.1, sample_rate=20e3)
+    return gp.detect_cavitation(folder / "wav" / "campaign.toml")
+
+
 @pytest.fixture(scope="module")
-def results(cache):
+def results(cache, tmp_path_factory):
     pump = gp.load_pump(LP_PUMP, [COARSE])
     ch2 = gp.load_pump(CH2_PUMP)
     geometry = gp.run_geometry(pump)
@@ -55,6 +62,7 @@ def results(cache):
                                           outlet_pressures_pa=[11e5, 29e5]),
         "CavitationSweepResult": gp.run_cavitation_sweep(
             pump.replace({"oil.cavitation_model": "equilibrium"}), speeds_rpm=[1500.0, 3000.0]),
+        "CavitationDetectionResult": _detection(tmp_path_factory.mktemp("campaign")),
     }
     return out
 
