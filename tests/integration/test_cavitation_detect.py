@@ -166,6 +166,19 @@ def test_user_band_is_used(campaign):
     assert all(b == [20e3, 24e3] for b in s["band_hz"].values())
 
 
+def test_cli_band_per_channel(campaign, capsys):
+    root, _, _ = campaign
+    manifest = str(root / "wav" / "campaign.toml")
+    code = main(["cavitation", "detect", manifest, "--band", "p_out=0.5:10kHz", "--band",
+                 "20:24kHz", "--json", "--workers", "1"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and data["band_hz"]["p_out"] == [500.0, 10000.0]
+    assert data["band_hz"]["acc"] == data["band_hz"]["hyd"] == [20000.0, 24000.0]
+    code = main(["cavitation", "detect", manifest, "--band", "flow=1:2kHz"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.startswith('error: --band = "flow": names no channel')
+
+
 @pytest.mark.parametrize("argv, key", [
     (["--band", "45:20kHz"], "--band"),
     (["--band", "20:45"], "--band"),

@@ -59,8 +59,10 @@ def register(subparsers):
     d.add_argument("--reference", metavar="REF.toml",
                    help="reference campaign (e.g. the prototype built not to cavitate): the "
                         "intensity index is the band-RMS ratio to it at each speed")
-    d.add_argument("--band", metavar="LOW:HIGH", help='detection band of every channel, e.g. '
-                   '"20:45kHz" (default: chosen per channel from the data)')
+    d.add_argument("--band", metavar="[CHANNEL=]LOW:HIGH", action="append", default=[],
+                   help='detection band of every channel, e.g. "20:45kHz", or of one channel, '
+                        'e.g. "p_out=0.5:10kHz" (repeatable; default: chosen per channel from '
+                        'the data)')
     d.add_argument("--model", choices=("auto", "on", "off"), default="auto",
                    help="LP cavitation model beside the measurement (auto: when the pump file "
                         "names a cavitation model)")
@@ -117,9 +119,22 @@ def run_detect(args) -> int:
 
     if args.out:
         check_output_path("--out", args.out)
-    band = parse_band(args.band) if args.band else None
+    band, per_channel = None, []
+    for text in args.band:
+        name, sep, rest = text.partition("=")
+        if sep:
+            if not name.strip():
+                raise InputError("--band", text, 'needs a channel name before "=", e.g. '
+                                 '"p_out=0.5:10kHz"')
+            per_channel.append((name.strip(), parse_band(rest)))
+        elif band is None:
+            band = parse_band(text)
+        else:
+            raise InputError("--band", text, "gives a second band for every channel; name "
+                             'the channel, e.g. "p_out=0.5:10kHz"')
     result = detect_cavitation(args.campaign, reference=args.reference,
-                               settings=DetectionSettings(band=band),
+                               settings=DetectionSettings(band=band,
+                                                          channel_bands=tuple(per_channel)),
                                workers=_workers(args.workers), model=args.model,
                                progress=show_progress() and not args.json)
     s = result.summary()

@@ -82,6 +82,8 @@ class DetectionSettings:
         1 - confidence of the change-point intervals and the significance level [-].
     drop_fraction : float
         Relative fall of eta_v that marks the efficiency drop [-].
+    channel_bands : tuple of (str, (float, float))
+        Bands of named channels [Hz], before ``band`` and the default.
     band_selection : str
         Default band of a channel (docs/cavitation-detection.md §3): ``"growth"``, the
         kurtogram band above the mesh harmonics whose power rises most above its healthy
@@ -98,6 +100,7 @@ class DetectionSettings:
     alpha: float = 0.05
     drop_fraction: float = EFFICIENCY_DROP
     band_selection: str = "growth"
+    channel_bands: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -250,32 +253,33 @@ def campaign_features(campaign: CampaignInput, pump, settings: DetectionSettings
                          "needs one rate (its spectra are compared bin by bin)")
     fs = first[0]["sample_rate"]
     if bands is None:
-        if settings.band is not None:
-            low, high = settings.band
-            if not 0 < low < high < 0.5 * fs:
-                raise InputError("--band", f"{low:g}:{high:g} Hz",
-                                 f"needs 0 < low < high < the Nyquist frequency {0.5 * fs:g} Hz")
-            bands = tuple((low, high) for _ in channels)
-        else:
-            chosen = []
-            speeds = np.array([r.speed for r in campaign.runs])
-            top = int(np.argmax(speeds))
-            temps = np.array([r.temperature for r in campaign.runs])
-            group = np.flatnonzero(np.abs(temps - temps[worst]) < TEMPERATURE_GROUPING)
-            group = group[np.argsort(speeds[group], kind="stable")]
-            healthy = group[:max(3, group.size // 3)]
-            for k in range(len(channels)):
-                edge = harmonic_edge(first[top]["frequency"], first[top]["psd"][k],
-                                     conditions[top]["mesh_hz"])
-                kurtogram = first[worst]["kurtograms"][k]
-                if settings.band_selection == "kurtosis" or group.size < 4:
-                    chosen.append(choose_band(kurtogram, edge, 0.5 * fs))
-                else:
-                    psds = np.array([f["psd"][k] for f in first])
-                    chosen.append(growth_band(kurtogram, first[0]["frequency"], psds, speeds,
-                                              worst, healthy, edge,
-                                              2.0 * conditions[top]["mesh_hz"]))
-            bands = tuple(chosen)
+        chosen = []
+        speeds = np.array([r.speed for r in campaign.runs])
+        top = int(np.argmax(speeds))
+        temps = np.array([r.temperature for r in campaign.runs])
+        group = np.flatnonzero(np.abs(temps - temps[worst]) < TEMPERATURE_GROUPING)
+        group = group[np.argsort(speeds[group], kind="stable")]
+        healthy = group[:max(3, group.size // 3)]
+        given = {name: b for name, b in settings.channel_bands}
+        for k, channel in enumerate(channels):
+            band = given.get(channel.name, settings.band)
+            if band is not None:
+                low, high = band
+                if not 0 < low < high < 0.5 * fs:
+                    raise InputError("--band", f"{low:g}:{high:g} Hz", "needs 0 < low < high < "
+                                     f"the Nyquist frequency {0.5 * fs:g} Hz")
+                chosen.append((float(low), float(high)))
+                continue
+            edge = harmonic_edge(first[top]["frequency"], first[top]["psd"][k],
+                                 conditions[top]["mesh_hz"])
+            kurtogram = first[worst]["kurtograms"][k]
+            if settings.band_selection == "kurtosis" or group.size < 4:
+                chosen.append(choose_band(kurtogram, edge, 0.5 * fs))
+            else:
+                psds = np.array([f["psd"][k] for f in first])
+                chosen.append(growth_band(kurtogram, first[0]["frequency"], psds, speeds, worst,
+                                          healthy, edge, 2.0 * conditions[top]["mesh_hz"]))
+        bands = tuple(chosen)
     second = _map(second_pass, [(r, channels, bands, settings) for r in campaign.runs],
                   workers, progress, "bands")
     return CampaignFeatures(campaign, traits, conditions, first, second, tuple(bands))
@@ -447,6 +451,11 @@ def detect_cavitation(path, reference=None, settings: DetectionSettings | None =
     t0 = time.perf_counter()
     settings = settings or DetectionSettings()
     campaign = load_campaign(path)
+    names = [c.name for c in campaign.channels]
+    for name, _ in settings.channel_bands:
+        if name not in names:
+            raise InputError("--band", name, f"names no channel of the campaign; it has "
+                             f"{', '.join(names)}")
     pump = load_pump_file(campaign.pump)
     feats = campaign_features(campaign, pump, settings, workers, progress)
     ref = None
