@@ -116,6 +116,18 @@ def test_lead_over_the_efficiency_drop(campaign):
         assert s["lead_rpm"][ch] is not None and s["lead_rpm"][ch] > 0.0
 
 
+def test_envelope_line_at_the_mesh_frequency(campaign, twin):
+    """The collapses are modulated at the mesh frequency: their band's squared envelope has a
+    line there in the cavitating campaign (26.6 dB over its floor on the accelerometer), far
+    above the twin's (13.9 dB: the beats of the weak mesh harmonics in its band)."""
+    s = campaign[2]["wav"].summary()
+    h = twin[2].summary()
+    assert s["envelope_mesh_line_db"]["acc"] > 10.0
+    # the twin's band holds weak mesh harmonics whose beats give a smaller line (the
+    # hydrophone's band, 12.5-16.7 kHz, holds stronger ones: 18.0 against 17.7 dB there)
+    assert s["envelope_mesh_line_db"]["acc"] > h["envelope_mesh_line_db"]["acc"] + 6.0
+
+
 def test_no_onset_on_the_prototype_built_not_to_cavitate(twin):
     _, truth, result = twin
     s = result.summary()

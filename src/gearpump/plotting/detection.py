@@ -167,8 +167,11 @@ def _envelope(ds):
         ax.plot(f[show], ds["envelope"].values[k][show], lw=0.8)
         for h in (1, 2, 3):
             ax.axvline(h * mesh, color="r", ls=":", lw=0.8)
+        shaft = mesh / float(ds.attrs.get("teeth", 1) or 1)
+        if shaft < mesh:
+            ax.axvline(shaft, color="g", ls=":", lw=0.8)
         ax.set_yscale("log")
-        ax.set_xlabel("frequency [Hz] (red: mesh harmonics)")
+        ax.set_xlabel("frequency [Hz] (red: mesh harmonics, green: shaft)")
         ax.set_title(f"{ch}: squared-envelope spectrum of the band", fontsize=9)
     fig.tight_layout()
     return fig

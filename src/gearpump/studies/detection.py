@@ -285,6 +285,25 @@ def campaign_features(campaign: CampaignInput, pump, settings: DetectionSettings
     return CampaignFeatures(campaign, traits, conditions, first, second, tuple(bands))
 
 
+def envelope_line_db(frequency, spectrum, line_hz: float) -> float | None:
+    """Height of an envelope-spectrum line over the spectrum's median level [dB].
+
+    The largest value within one bin of ``line_hz`` over the median of the spectrum up to
+    3.5 times the line (a line at the mesh or shaft frequency: the collapses are modulated at
+    them, docs/cavitation-detection.md §2); None where the line is beyond the spectrum.
+    """
+    f = np.asarray(frequency, dtype=float)
+    p = np.asarray(spectrum, dtype=float)
+    df = f[1] - f[0]
+    if line_hz + df >= f[-1] or line_hz <= df:
+        return None
+    near = np.abs(f - line_hz) <= 1.01 * df
+    floor = float(np.median(p[(f > 0) & (f <= 3.5 * line_hz)]))
+    if floor <= 0.0:
+        return None
+    return float(10.0 * np.log10(max(float(p[near].max()), 1e-300) / floor))
+
+
 def detection_result(feats, ref, settings, modelled, wall_time: float):
     """Assemble the result of :func:`detect_cavitation` from the campaign's features."""
 
@@ -372,6 +391,13 @@ def detection_result(feats, ref, settings, modelled, wall_time: float):
     data["envelope"] = (("channel", "envelope_frequency"), np.asarray(sec["envelope"]),
                         {"units": "channel unit^4/Hz", "long_name":
                          "squared-envelope spectrum of the band, run with the lowest sigma"})
+    lines = {name: {} for name in ("envelope_mesh_line_db", "envelope_shaft_line_db")}
+    for k, ch in enumerate(channels):
+        for key, freq in (("envelope_mesh_line_db", feats.conditions[worst]["mesh_hz"]),
+                          ("envelope_shaft_line_db", feats.conditions[worst]["shaft_hz"])):
+            lines[key][ch] = envelope_line_db(sec["envelope_frequency"], sec["envelope"][k],
+                                              freq)
+    summary.update(lines)
     kg = [feats.first[worst]["kurtograms"][k] for k in range(len(channels))]
     data["kurtogram"] = (("channel", "kurtogram_level", "kurtogram_band"),
                          np.array([np.nan_to_num(np.asarray(g.kurtosis, float), nan=0.0)
@@ -416,6 +442,7 @@ def detection_result(feats, ref, settings, modelled, wall_time: float):
             ms["efficiency_drop_speed_rpm"][0])
     attrs = {"campaign": camp.name, "pump": feats.traits.name,
              "sample_rate_hz": float(feats.first[0]["sample_rate"]),
+             "teeth": int(feats.traits.teeth),
              "detection": json.dumps(summary), "channel_units":
              json.dumps({c.name: c.unit for c in camp.channels})}
     return CavitationDetectionResult(xr.Dataset(data, coords=coords, attrs=attrs))
@@ -501,6 +528,6 @@ def model_sweep(pump, campaign: CampaignInput, workers: int = 1):
 
 
 __all__ = ["CampaignFeatures", "DetectionSettings", "PumpTraits", "campaign_features",
-           "detect_cavitation", "detection_result", "first_pass", "model_sweep", "pump_traits",
-           "run_conditions", "second_pass"]
+           "detect_cavitation", "detection_result", "envelope_line_db", "first_pass",
+           "model_sweep", "pump_traits", "run_conditions", "second_pass"]
 
