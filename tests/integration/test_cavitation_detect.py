@@ -126,6 +126,14 @@ def test_envelope_line_at_the_mesh_frequency(campaign, twin):
     # the twin's band holds weak mesh harmonics whose beats give a smaller line (the
     # hydrophone's band, 12.5-16.7 kHz, holds stronger ones: 18.0 against 17.7 dB there)
     assert s["envelope_mesh_line_db"]["acc"] > h["envelope_mesh_line_db"]["acc"] + 6.0
+    # the spectral kurtosis of the lowest-sigma run is high in the accelerometer's band, where
+    # the collapses ring its 23 kHz mode, and near 0 (Gaussian) there in the twin
+    ds, dh = campaign[2]["wav"].dataset, twin[2].dataset
+    f = ds["sk_frequency"].values
+    lo, hi = s["band_hz"]["acc"]
+    inside = (f >= lo) & (f <= hi)
+    assert ds["spectral_kurtosis"].values[0][inside].max() > 1.0
+    assert abs(float(np.median(dh["spectral_kurtosis"].values[0][inside]))) < 0.5
 
 
 def test_no_onset_on_the_prototype_built_not_to_cavitate(twin):

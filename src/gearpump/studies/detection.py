@@ -55,9 +55,12 @@ from gearpump.parallel import in_worker, map_in_processes
 from gearpump.results.detection import CavitationDetectionResult
 from gearpump.signals.bandpass import MomentAccumulator, ZeroPhaseBandFilter, design_band
 from gearpump.signals.envelope import EnvelopeSpectrum
-from gearpump.signals.kurtogram import fast_kurtogram
+from gearpump.signals.kurtogram import fast_kurtogram, spectral_kurtosis
 from gearpump.signals.spectra import WelchAccumulator
 from gearpump.studies.inputs import gear_pair
+
+#: STFT segment of the spectral kurtosis of the lowest-sigma run [samples]
+SK_NPERSEG = 256
 
 
 @dataclass(frozen=True)
@@ -176,8 +179,12 @@ def first_pass(job) -> dict:
     if kurtogram:
         # the deepest band keeps keep / 2^levels samples: at least 81 (signals.kurtogram)
         levels = max(1, min(settings.kurtogram_levels, int(math.log2(max(keep, 162) / 81.0))))
+        out["spectral_kurtosis"] = []
         for k in range(len(channels)):
             out["kurtograms"].append(fast_kurtogram(head[:filled, k], fs, levels))
+            sk_f, sk = spectral_kurtosis(head[:filled, k], fs, nperseg=SK_NPERSEG)
+            out["sk_frequency"] = sk_f
+            out["spectral_kurtosis"].append(sk)
     return out
 
 
@@ -398,6 +405,10 @@ def detection_result(feats, ref, settings, modelled, wall_time: float):
             lines[key][ch] = envelope_line_db(sec["envelope_frequency"], sec["envelope"][k],
                                               freq)
     summary.update(lines)
+    data["spectral_kurtosis"] = (("channel", "sk_frequency"),
+                                 np.asarray(feats.first[worst]["spectral_kurtosis"]),
+                                 {"units": "1", "long_name": "spectral kurtosis (STFT, Antoni "
+                                                             "2006) of the lowest-sigma run"})
     kg = [feats.first[worst]["kurtograms"][k] for k in range(len(channels))]
     data["kurtogram"] = (("channel", "kurtogram_level", "kurtogram_band"),
                          np.array([np.nan_to_num(np.asarray(g.kurtosis, float), nan=0.0)
@@ -409,7 +420,9 @@ def detection_result(feats, ref, settings, modelled, wall_time: float):
               "envelope_frequency": ("envelope_frequency", sec["envelope_frequency"],
                                      {"units": "Hz"}),
               "kurtogram_level": ("kurtogram_level", np.asarray(kg[0].levels, float)),
-              "edge": ["low", "high"], "group": np.arange(len(groups_idx))}
+              "edge": ["low", "high"], "group": np.arange(len(groups_idx)),
+              "sk_frequency": ("sk_frequency", feats.first[worst]["sk_frequency"],
+                               {"units": "Hz"})}
     if ref is not None:
         rs = np.array([r.speed * 30 / math.pi for r in ref.campaign.runs])
         rt = np.array([r.temperature for r in ref.campaign.runs])
