@@ -5,6 +5,7 @@ synthetic campaign to try it on."""
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 from gearpump.cli.common import check_output_path, max_time, print_json_with_files, show_progress
@@ -105,6 +106,17 @@ def register(subparsers):
     group.set_defaults(run=None)
 
 
+@contextlib.contextmanager
+def _flags(names: dict):
+    """Show a refusal of the study under the flag the user typed (the core names fields)."""
+    try:
+        yield
+    except InputError as exc:
+        if exc.key not in names:
+            raise
+        raise type(exc)(names[exc.key], exc.value, exc.rule) from None
+
+
 def _workers(value) -> int:
     if value is None:
         return all_cores()
@@ -132,11 +144,12 @@ def run_detect(args) -> int:
         else:
             raise InputError("--band", text, "gives a second band for every channel; name "
                              'the channel, e.g. "p_out=0.5:10kHz"')
-    result = detect_cavitation(args.campaign, reference=args.reference,
-                               settings=DetectionSettings(band=band,
-                                                          channel_bands=tuple(per_channel)),
-                               workers=_workers(args.workers), model=args.model,
-                               progress=show_progress() and not args.json)
+    with _flags({"band_hz": "--band", "reference": "--reference"}):
+        result = detect_cavitation(args.campaign, reference=args.reference,
+                                   settings=DetectionSettings(band=band,
+                                                              channel_bands=tuple(per_channel)),
+                                   workers=_workers(args.workers), model=args.model,
+                                   progress=show_progress() and not args.json)
     s = result.summary()
     written = []
     if args.out:
@@ -190,12 +203,13 @@ def run_synth(args) -> int:
         raise InputError("--noise", args.noise, "must lie in [0, 10]")
     formats = tuple(f.strip() for f in args.formats.split(",") if f.strip())
     pump = args.pump or str(files("gearpump.data").joinpath("examples/ch3_table6.toml"))
-    truth = synthesize_campaign(args.outdir, pump_path=pump, onset_speed=onset, speeds=speeds,
-                                temperatures=temps, inlet_pressure=p_in, outlet_pressure=p_out,
-                                duration=duration, sample_rate=rate, noise=args.noise,
-                                cavitating=not args.no_cavitation, seed=args.seed,
-                                formats=formats, workers=_workers(args.workers),
-                                progress=show_progress() and not args.json)
+    with _flags({"formats": "--formats"}):
+        truth = synthesize_campaign(args.outdir, pump_path=pump, onset_speed=onset, speeds=speeds,
+                                    temperatures=temps, inlet_pressure=p_in, outlet_pressure=p_out,
+                                    duration=duration, sample_rate=rate, noise=args.noise,
+                                    cavitating=not args.no_cavitation, seed=args.seed,
+                                    formats=formats, workers=_workers(args.workers),
+                                    progress=show_progress() and not args.json)
     if args.json:
         return print_json_with_files(truth, truth["manifests"])
     print(f"wrote {truth['runs']} runs in {len(truth['manifests'])} format(s) in "

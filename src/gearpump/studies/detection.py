@@ -273,7 +273,7 @@ def campaign_features(campaign: CampaignInput, pump, settings: DetectionSettings
             if band is not None:
                 low, high = band
                 if not 0 < low < high < 0.5 * fs:
-                    raise InputError("--band", f"{low:g}:{high:g} Hz", "needs 0 < low < high < "
+                    raise InputError("band_hz", f"{low:g}:{high:g} Hz", "needs 0 < low < high < "
                                      f"the Nyquist frequency {0.5 * fs:g} Hz")
                 chosen.append((float(low), float(high)))
                 continue
@@ -494,7 +494,7 @@ def detect_cavitation(path, reference=None, settings: DetectionSettings | None =
     names = [c.name for c in campaign.channels]
     for name, _ in settings.channel_bands:
         if name not in names:
-            raise InputError("--band", name, f"names no channel of the campaign; it has "
+            raise InputError("band_hz", name, f"names no channel of the campaign; it has "
                              f"{', '.join(names)}")
     pump = load_pump_file(campaign.pump)
     feats = campaign_features(campaign, pump, settings, workers, progress)
@@ -504,7 +504,7 @@ def detect_cavitation(path, reference=None, settings: DetectionSettings | None =
         names = [c.name for c in ref_campaign.channels]
         missing = [c.name for c in campaign.channels if c.name not in names]
         if missing:
-            raise InputError("--reference", str(reference),
+            raise InputError("reference", str(reference),
                              f"has no channel {missing[0]!r}; the reference needs the "
                              "campaign's channels")
         ref_campaign = replace(ref_campaign, channels=tuple(ref_campaign.channel(c.name)

@@ -100,7 +100,7 @@ def write_synthetic_campaign(outdir, pump_path, spec: CampaignSpec, formats=("wa
     t0 = time.perf_counter()
     for f in formats:
         if f not in FORMATS:
-            raise InputError("--formats", ",".join(formats),
+            raise InputError("formats", ",".join(formats),
                              f"unknown format {f!r}; expected some of {', '.join(FORMATS)}")
     pump_path = Path(pump_path)
     pump = load_pump_file(pump_path)
