@@ -55,7 +55,8 @@ DOCUMENTED = (
     # issue 13
     "signals/spectra.py", "signals/bandpass.py", "signals/envelope.py", "signals/kurtogram.py",
     "signals/changepoint.py", "signals/two_phase.py", "campaign/manifest.py",
-    "detection/synthetic.py", "detection/synthetic_sources.py",
+    "detection/synthetic.py", "detection/synthetic_sources.py", "detection/bands.py",
+    "detection/onsets.py", "campaign/readers.py", "campaign/writers.py",
 )
 
 SECTION = re.compile(r"^(?P<title>[A-Z][A-Za-z ]+)\n-{3,}\n", re.MULTILINE)

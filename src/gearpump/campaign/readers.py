@@ -78,7 +78,18 @@ class SignalFile:
 
     # -- refusals and checks shared by every format
     def refuse(self, rule: str) -> InputError:
-        """Return the refusal of this file: ``key = "path": rule``."""
+        """Return the refusal of this file: ``key = "path": rule``.
+
+        Parameters
+        ----------
+        rule : str
+            What is wrong with the file.
+
+        Returns
+        -------
+        InputError
+            The one-line refusal (the caller raises it).
+        """
         return InputError(self.key, str(self.path), rule)
 
     def _set_rate(self, file_rate: float | None, manifest_rate: float | None,
@@ -125,7 +136,7 @@ class SignalFile:
         Returns
         -------
         iterator of numpy.ndarray
-            ``(m, len(columns))`` float64 in file units; ``m = block_size`` except for the
+            ``(m, len(columns))`` float64 [file units]; ``m = block_size`` except for the
             last block. The columns are checked now; a non-finite sample is refused when
             its block is read.
         """
@@ -172,9 +183,11 @@ class SignalFile:
         """Close the file (idempotent)."""
 
     def __enter__(self) -> SignalFile:
+        """Return the open file (a context manager)."""
         return self
 
     def __exit__(self, *exc) -> None:
+        """Close the file on leaving the ``with`` block."""
         self.close()
 
 
@@ -184,7 +197,7 @@ _WAV_SAMPLE_BYTES = {"PCM_U8": 1, "PCM_16": 2, "PCM_24": 3, "PCM_32": 4, "FLOAT"
 
 
 def _riff_data_bytes(path: Path) -> int | None:
-    """The size the ``data`` chunk of a RIFF WAV file announces [bytes] (None: not found).
+    """Return the size the ``data`` chunk of a RIFF WAV file announces [bytes] (None: not found).
 
     libsndfile reads a cut file as a shorter one; the announced size tells the cut.
     """

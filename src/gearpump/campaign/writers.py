@@ -129,7 +129,7 @@ def write_signal(path: Path, data: np.ndarray, sample_rate: float) -> Path:
     path : Path
         The target; its suffix picks the format (``.wav .csv .h5 .hdf5 .tdms .uff .unv``).
     data : numpy.ndarray
-        ``(n, channels)`` samples in file units; written as float32 (a float64 array is
+        ``(n, channels)`` samples [file units]; written as float32 (a float64 array is
         rounded to float32 first).
     sample_rate : float
         Sample rate [Hz], > 0 (a whole number for WAV).

@@ -28,6 +28,20 @@ def harmonic_edge(frequency, psd, mesh_hz: float) -> float:
     Harmonic :math:`k f_m` stands out where the spectrum's largest value within one bin of it
     exceeds :data:`HARMONIC_PROMINENCE` times the median level between the harmonics around it
     (:math:`[(k - 1/2) f_m, (k + 1/2) f_m]`). The edge is :math:`(k_{max} + 1/2) f_m`.
+
+    Parameters
+    ----------
+    frequency : array_like
+        Welch frequencies [Hz], evenly spaced from 0.
+    psd : array_like
+        The spectrum [unit^2/Hz].
+    mesh_hz : float
+        Mesh frequency of the run [Hz].
+
+    Returns
+    -------
+    float
+        The edge [Hz].
     """
     f = np.asarray(frequency, dtype=float)
     p = np.asarray(psd, dtype=float)

@@ -50,7 +50,19 @@ MIN_KURTOSIS_RISE = 1.0
 
 
 def temperature_groups(temperatures) -> list[np.ndarray]:
-    """Indices of the runs of each temperature group, by increasing temperature."""
+    """Return the indices of the runs of each temperature group, by increasing temperature.
+
+    Parameters
+    ----------
+    temperatures : array_like
+        Run temperatures [K]; runs within :data:`TEMPERATURE_GROUPING` of a group's first
+        (coldest) run belong to it.
+
+    Returns
+    -------
+    list of ndarray
+        Run indices of each group [-].
+    """
     t = np.asarray(temperatures, dtype=float)
     order = np.argsort(t, kind="stable")
     groups, current = [], [order[0]]
@@ -74,7 +86,7 @@ def departure(x, y, alpha: float, min_rise: float):
 
     For each run :math:`k \ge 3`, the line fitted on runs :math:`0..k-1` (the healthy trend)
     predicts run :math:`k`; run :math:`k` departs when it lies above the prediction by more
-    than both ``min_rise`` and the one-sided :math:`1-lpha` prediction bound
+    than both ``min_rise`` and the one-sided :math:`1-\alpha` prediction bound
     :math:`t_{k-2}\,s\sqrt{1 + h_k}` (:math:`s` the trend's residual scatter, at least
     :data:`TREND_SCATTER_FLOOR`; :math:`h_k` the leverage of :math:`x_k`), and so does the run
     after it (one outlier run is not an onset). The onset lies between runs :math:`k-1` and
@@ -116,10 +128,13 @@ def departure(x, y, alpha: float, min_rise: float):
 
 
 def _trend(xs, ys):
-    """The healthy trend of ``xs, ys``: its line, residual scatter (floored), the mean and the
-    spread of its abscissae and the number of points used; one outlier left out when its
-    studentised deleted residual exceeds the Bonferroni quantile at 0.1 % (Cook & Weisberg
-    1982, as :func:`gearpump.signals.two_phase.two_phase_fit`)."""
+    """Return the healthy trend of ``xs, ys``.
+
+    Its line, residual scatter (floored), the mean and the spread of its abscissae and the
+    number of points used; one outlier left out when its studentised deleted residual exceeds
+    the Bonferroni quantile at 0.1 % (Cook & Weisberg 1982, as
+    :func:`gearpump.signals.two_phase.two_phase_fit`).
+    """
     keep = np.ones(xs.size, bool)
     if xs.size >= 5:
         worst, worst_stat = None, 0.0
@@ -146,9 +161,11 @@ def _trend(xs, ys):
 
 
 def _fit(x, y, alpha, min_rise):
-    """The onset of sorted y against x: a departure from the healthy trend
-    (:func:`departure`) confirmed by the two-phase test (p < alpha against one line), or
-    None where too few runs for a fit."""
+    """Return the onset of sorted y against x, or None where too few runs for a fit.
+
+    A departure from the healthy trend (:func:`departure`) confirmed by the two-phase test
+    (p < alpha against one line).
+    """
     if len(x) < MIN_RUNS:
         return None
     x = np.asarray(x, float)
@@ -235,8 +252,20 @@ def detect_group(speeds_rpm, sigma, band_rms, band_kurtosis, eta_v, alpha: float
 
 
 def intensity_index(speeds_rpm, band_rms, ref_speeds_rpm, ref_band_rms) -> np.ndarray:
-    """Band-RMS ratio to the reference campaign at each speed (log-linear interpolation of the
-    reference over speed; NaN outside the reference's speed range: no extrapolation)."""
+    """Return the band-RMS ratio to the reference campaign at each speed.
+
+    Parameters
+    ----------
+    speeds_rpm, band_rms : array_like
+        The campaign's run speeds [rpm] and band RMS [channel unit].
+    ref_speeds_rpm, ref_band_rms : array_like
+        The reference's [rpm], [channel unit], interpolated log-linearly over speed.
+
+    Returns
+    -------
+    ndarray
+        The ratio [-]; NaN outside the reference's speed range (no extrapolation).
+    """
     order = np.argsort(ref_speeds_rpm)
     rs = np.asarray(ref_speeds_rpm, float)[order]
     ry = np.log(np.asarray(ref_band_rms, float)[order])
@@ -249,7 +278,18 @@ def intensity_index(speeds_rpm, band_rms, ref_speeds_rpm, ref_band_rms) -> np.nd
 # ------------------------------------------------------------------------------ the study
 
 def finite_or_none(v):
-    """A float, or None for NaN/None (JSON null)."""
+    """Return ``v`` as a float, or None for NaN, infinity or None (JSON null).
+
+    Parameters
+    ----------
+    v : float or None
+        A value [any unit].
+
+    Returns
+    -------
+    float or None
+        The value [same unit].
+    """
     if v is None:
         return None
     v = float(v)
@@ -257,7 +297,7 @@ def finite_or_none(v):
 
 
 def _first(values):
-    """The smallest of the non-None values with its index, or (None, None)."""
+    """Return the smallest of the non-None values with its index, or (None, None)."""
     best = (None, None)
     for i, v in enumerate(values):
         if v is not None and (best[0] is None or v < best[0]):
@@ -267,13 +307,32 @@ def _first(values):
 
 def summarise(groups: list, channels: list, group_temperatures, bands, runs: int,
               wall_time: float) -> dict:
-    """The ``--json`` keys from the per-group detections ``groups[g][channel]`` (dicts of
-    :func:`gearpump.studies.detection.detect_group`).
+    """Return the ``--json`` keys from the per-group detections.
 
     Over several temperature groups a channel's onset is its earliest group onset (the
     highest speed that is free of cavitation at every tested temperature), with that group's
     confidence interval, cavitation number and lead; the efficiency drop is the earliest
     group drop.
+
+    Parameters
+    ----------
+    groups : list of dict
+        ``groups[g][channel]``: :func:`detect_group`'s dict of group ``g`` ([rpm], [-]).
+    channels : list of str
+        The channel names.
+    group_temperatures : sequence of float
+        Mean temperature of each group [K].
+    bands : sequence of tuple
+        (low, high) band of each channel [Hz].
+    runs : int
+        Number of runs [-].
+    wall_time : float
+        Wall time of the detection [s].
+
+    Returns
+    -------
+    dict
+        The summary's detection keys (SI, speeds in rpm).
     """
     out = {k: {} for k in ("onset_speed_rpm", "onset_cavitation_number", "onset_confidence_rpm",
                            "lead_rpm", "onset_speed_rpm_by_temperature",
