@@ -8,6 +8,7 @@ that segments start at ``0, step, 2 step, ...`` of the whole stream whatever the
 from __future__ import annotations
 
 import numpy as np
+import scipy.signal
 
 from gearpump.errors import DomainError
 
@@ -88,3 +89,25 @@ def one_sided_density(power_sum: np.ndarray, count: int, window: np.ndarray,
     else:
         psd[1:-1] *= 2.0
     return psd
+
+
+def setup_segments(obj, sample_rate, nperseg, overlap, window, least: int) -> None:
+    """Give a Welch-type accumulator its checked rate, segment, overlap, window and segmenter.
+
+    Sets ``sample_rate`` [Hz], ``nperseg``, ``noverlap`` [samples], ``window``, the segmenter,
+    the power sum and the segment count on ``obj``; refuses an ``nperseg`` below ``least``, an
+    overlap outside [0, 1) or one that leaves no step.
+    """
+    obj.sample_rate = positive("sample_rate", sample_rate)
+    if int(nperseg) != nperseg or nperseg < least:
+        raise SignalError("nperseg", nperseg, f"must be an integer >= {least}")
+    if not 0.0 <= overlap < 1.0:
+        raise SignalError("overlap", overlap, "must lie in [0, 1)")
+    obj.nperseg = int(nperseg)
+    obj.noverlap = int(round(overlap * obj.nperseg))
+    if obj.noverlap >= obj.nperseg:
+        raise SignalError("overlap", overlap, "leaves no step between segments")
+    obj.window = scipy.signal.get_window(window, obj.nperseg)
+    obj._segmenter = Segmenter(obj.nperseg, obj.nperseg - obj.noverlap)
+    obj._power = np.zeros(obj.nperseg // 2 + 1)
+    obj.segments = 0

@@ -218,6 +218,26 @@ def checked_xy(x, y, min_side, alpha, n_null) -> tuple[np.ndarray, np.ndarray]:
     return x, y
 
 
+def standardised(x, y):
+    """Return the sort order, centre and span of ``x`` and the sorted ``(x - centre)/span, y``.
+
+    Parameters
+    ----------
+    x, y : ndarray
+        Abscissae and ordinates [any units], as :func:`checked_xy` gives them.
+
+    Returns
+    -------
+    tuple
+        ``order`` [-], ``centre``, ``scale`` [unit of x], ``xs`` [-], ``ys`` [unit of y].
+    """
+    order = np.argsort(x, kind="stable")
+    centre, scale = float(np.mean(x)), float(np.ptp(x))
+    if scale <= 0.0:
+        raise SignalError("x", "all equal", "give distinct abscissae")
+    return order, centre, scale, (x[order] - centre) / scale, y[order]
+
+
 def two_segment_fit(x, y, min_side: int = 3, alpha: float = 0.05, robust: bool = True, *,
                     grid_points: int = 401, n_null: int = 4999, seed: int = 0) -> ChangePoint:
     r"""Fit a continuous two-segment line and test it against a straight line.
@@ -258,11 +278,7 @@ def two_segment_fit(x, y, min_side: int = 3, alpha: float = 0.05, robust: bool =
     least = max(2 * int(min_side) + 1, 6)
     if x.size < least:
         raise SignalError("x", f"{x.size} points", f"give at least {least} points")
-    order = np.argsort(x, kind="stable")
-    centre, scale = float(np.mean(x)), float(np.ptp(x))
-    if scale <= 0.0:
-        raise SignalError("x", "all equal", "give distinct abscissae")
-    xs, ys = (x[order] - centre) / scale, y[order]
+    order, centre, scale, xs, ys = standardised(x, y)
     if not xs[min_side - 1] < xs[xs.size - min_side]:
         raise SignalError("x", "repeated abscissae", "the search range between the ends is empty")
 

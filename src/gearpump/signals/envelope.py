@@ -20,12 +20,11 @@ import numpy as np
 import scipy.signal
 
 from gearpump.signals._blocks import (
-    Segmenter,
     SignalError,
     as_block,
     one_sided_density,
-    positive,
     segment_power,
+    setup_segments,
 )
 
 
@@ -46,19 +45,7 @@ class EnvelopeSpectrum:
 
     def __init__(self, sample_rate: float, nperseg: int = 8192, overlap: float = 0.5,
                  window="hann"):
-        self.sample_rate = positive("sample_rate", sample_rate)
-        if int(nperseg) != nperseg or nperseg < 4:
-            raise SignalError("nperseg", nperseg, "must be an integer >= 4")
-        if not 0.0 <= overlap < 1.0:
-            raise SignalError("overlap", overlap, "must lie in [0, 1)")
-        self.nperseg = int(nperseg)
-        self.noverlap = int(round(overlap * self.nperseg))
-        if self.noverlap >= self.nperseg:
-            raise SignalError("overlap", overlap, "leaves no step between segments")
-        self.window = scipy.signal.get_window(window, self.nperseg)
-        self._segmenter = Segmenter(self.nperseg, self.nperseg - self.noverlap)
-        self._power = np.zeros(self.nperseg // 2 + 1)
-        self.segments = 0
+        setup_segments(self, sample_rate, nperseg, overlap, window, least=4)
 
     @property
     def frequencies(self) -> np.ndarray:

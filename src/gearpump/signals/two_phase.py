@@ -37,7 +37,7 @@ import numpy as np
 import scipy.stats
 
 from gearpump.signals._blocks import SignalError
-from gearpump.signals.changepoint import OUTLIER_LEVEL, ChangePoint, checked_xy
+from gearpump.signals.changepoint import OUTLIER_LEVEL, ChangePoint, checked_xy, standardised
 
 
 def _line_fits(x: np.ndarray, ys: np.ndarray, k: int):
@@ -157,11 +157,7 @@ def two_phase_fit(x, y, min_side: int = 3, alpha: float = 0.05, robust: bool = T
     least = 2 * min_side + 1
     if x.size < least:
         raise SignalError("x", f"{x.size} points", f"give at least {least} points")
-    order = np.argsort(x, kind="stable")
-    centre, scale = float(np.mean(x)), float(np.ptp(x))
-    if scale <= 0.0:
-        raise SignalError("x", "all equal", "give distinct abscissae")
-    xs, ys = (x[order] - centre) / scale, y[order]
+    order, centre, scale, xs, ys = standardised(x, y)
     if np.any(np.diff(xs) <= 0.0):
         raise SignalError("x", "repeated abscissae", "give distinct abscissae")
     keep = np.arange(xs.size)
