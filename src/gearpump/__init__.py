@@ -35,6 +35,10 @@ _EXPORTS = {
                      "run_validation", "fit_drag", "load_result", "run_efficiency", "run_map",
                      "run_cavitation_sweep", "detect_cavitation", "synthesize_campaign"),
                     "gearpump.api"),
+    **dict.fromkeys(("load_study", "run_study", "study_status", "collect_study",
+                     "optimise_study", "write_best_pumps"), "gearpump.api_study"),
+    "StudyResult": "gearpump.results.study",
+    "OptimisationResult": "gearpump.results.study",
     "PumpInput": "gearpump.config.schema",
     "InputError": "gearpump.errors",
     "ConvergenceError": "gearpump.errors",
@@ -61,7 +65,8 @@ __all__ = [
     "LoadsResult", "MicromotionResult", "BearingResult", "ValidationResult", "DragFitResult",
     "run_efficiency", "run_map", "EfficiencyMapResult", "run_cavitation_sweep",
     "CavitationSweepResult", "detect_cavitation", "synthesize_campaign",
-    "CavitationDetectionResult",
+    "CavitationDetectionResult", "load_study", "run_study", "study_status", "collect_study",
+    "optimise_study", "write_best_pumps", "StudyResult", "OptimisationResult",
 ]
 
 if TYPE_CHECKING:
@@ -84,6 +89,14 @@ if TYPE_CHECKING:
         run_validation,
         synthesize_campaign,
     )
+    from gearpump.api_study import (
+        collect_study,
+        load_study,
+        optimise_study,
+        run_study,
+        study_status,
+        write_best_pumps,
+    )
     from gearpump.config.schema import PumpInput
     from gearpump.errors import BudgetError, ConvergenceError, InputError
     from gearpump.results.bearing import BearingResult
@@ -97,6 +110,7 @@ if TYPE_CHECKING:
     from gearpump.results.loads import LoadsResult
     from gearpump.results.lp import LPResult
     from gearpump.results.micromotion import MicromotionResult
+    from gearpump.results.study import OptimisationResult, StudyResult
     from gearpump.results.validation import ValidationResult
 
 

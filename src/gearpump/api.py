@@ -746,9 +746,10 @@ def result_classes() -> dict:
     from gearpump.results.loads import LoadsResult
     from gearpump.results.lp import LPResult
     from gearpump.results.micromotion import MicromotionResult
+    from gearpump.results.study import OptimisationResult, StudyResult
     from gearpump.results.validation import ValidationResult
 
-    return {cls.__name__: cls for cls in (
+    return {cls.__name__: cls for cls in (StudyResult, OptimisationResult,
         GeometryResult, KinematicsResult, ModalResult, SweepResult, LPResult, LoadsResult,
         MicromotionResult, BearingResult, ValidationResult, DragFitResult, EfficiencyMapResult,
         CavitationSweepResult, CavitationDetectionResult)}

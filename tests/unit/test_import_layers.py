@@ -21,7 +21,8 @@ PACKAGE = Path(__file__).resolve().parents[2] / "src" / "gearpump"
 
 #: lowest first; a module may import modules of its own layer or of a lower one
 LAYERS = (
-    ("foundation", ("_version", "errors", "budget", "atomic_files", "jit_cache", "parallel")),
+    ("foundation", ("_version", "errors", "budget", "atomic_files", "jit_cache", "parallel",
+                    "batch")),
     ("numerics", ("numerics", "signals")),
     ("config", ("config", "campaign")),
     ("geometry", ("geometry",)),
@@ -30,7 +31,7 @@ LAYERS = (
     ("plotting", ("plotting",)),
     ("results", ("results",)),
     ("studies", ("studies",)),
-    ("facade", ("", "api")),            # gearpump/__init__.py and api.py: the public Python API
+    ("facade", ("", "api", "api_study")),  # gearpump/__init__.py, api.py, api_study.py: the API
     ("cli", ("cli",)),
 )
 

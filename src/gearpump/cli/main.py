@@ -24,11 +24,12 @@ from gearpump.cli import bearing, check, demo, dynamics, fit_drag, geometry, loa
 from gearpump.cli import cavitation as cavitation_command
 from gearpump.cli import detect as detect_command
 from gearpump.cli import map as map_command
+from gearpump.cli import study as study_command
 from gearpump.cli.common import max_time
 from gearpump.errors import InputError, abbreviate
 
 SUBCOMMANDS = (check, geometry, modal, dynamics, fit_drag, lp, loads, bearing, validate, map_command,
-               cavitation_command, detect_command, demo)
+               cavitation_command, detect_command, study_command, demo)
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -49,7 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
     for module in SUBCOMMANDS:
         module.register(sub)
     for name, command in sub.choices.items():
-        if name == "cavitation":     # its actions (detect, synth) take --max-time themselves
+        if name in ("cavitation", "study"):  # their actions take --max-time themselves
             continue
         command.add_argument("--max-time", type=max_time, default=None, metavar="SECONDS",
                              help="stop with a refusal (exit 2) instead of running longer than "

@@ -1,0 +1,142 @@
+"""Studies at scale (issue 14 items 2, 3 and 5): kill and resume, Dask against the local pool,
+failed points, and the study commands."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+import gearpump as gp
+from gearpump.batch.store import PointStore
+from gearpump.cli.main import main
+
+ROOT = Path(__file__).resolve().parents[2]
+PUMP = ROOT / "examples" / "ch3_table6.toml"
+
+
+def _write(tmp_path, name, body, analysis="geometry"):
+    path = tmp_path / f"{name}.toml"
+    path.write_text(f'[study]\nname = "{name}"\npump = "{PUMP}"\nanalysis = "{analysis}"\n'
+                    'outputs = ["displacement_m3_per_rev"]\n' + body)
+    return path
+
+
+GRID = """
+[set]
+"kinematics.angular_step" = "1 deg"
+[grid]
+"gears.facewidth" = { start = "6 mm", stop = "9 mm", num = 6 }
+"gears.profile_shift[0]" = [0.0, 0.1, 0.2, 0.3]
+"""
+
+
+def _outputs(store):
+    return {k: (r["status"], r.get("outputs"), r.get("error"))
+            for k, r in PointStore(store).records().items()}
+
+
+def test_a_killed_run_resumes_with_nothing_lost_nothing_twice_and_the_same_results(tmp_path):
+    study = _write(tmp_path, "kill", GRID)
+    trace = tmp_path / "trace.txt"
+    env = {**os.environ, "GEARPUMP_STUDY_TRACE": str(trace)}
+    command = [sys.executable, "-m", "gearpump.cli.main", "study", "run", str(study),
+               "--workers", "2", "--json"]
+    child = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and child.poll() is None:
+        if trace.exists() and len(trace.read_text().split()) >= 5:
+            break
+        time.sleep(0.02)
+    assert child.poll() is None, "the run ended before it could be killed"
+    child.send_signal(signal.SIGKILL)
+    child.communicate(timeout=30)
+    killed_at = len(trace.read_text().split())
+    assert 5 <= killed_at < 24
+    assert main(["study", "status", str(study), "--json"]) == 0
+    rerun = subprocess.run(command, env=env, capture_output=True, text=True, timeout=300)
+    assert rerun.returncode == 0, rerun.stderr
+    report = json.loads(rerun.stdout)
+    executions = trace.read_text().split()
+    assert len(executions) == len(set(executions)) == 24          # none lost, none twice
+    assert report["reused"] >= killed_at and report["reused"] + report["run"] == 24
+    again = subprocess.run([*command[:-1], "--store", str(tmp_path / "clean.store"), "--json"],
+                           capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr
+    assert _outputs(tmp_path / "kill.store") == _outputs(tmp_path / "clean.store")
+    assert not list((tmp_path / "kill.store").rglob("*.part"))
+
+
+def test_the_dask_local_cluster_gives_the_local_pool_results_bit_for_bit(tmp_path):
+    study = gp.load_study(_write(tmp_path, "dask", """
+[set]
+"kinematics.angular_step" = "2 deg"
+[sample]
+method = "lhs"
+n = 4
+seed = 3
+"gears.facewidth" = { dist = "uniform", low = "7 mm", high = "8 mm" }
+"gears.profile_shift[1]" = { dist = "normal", mean = 0.1, std = 0.05 }
+"""))
+    pool = gp.run_study(study, workers=2, store=tmp_path / "pool")
+    dask = gp.run_study(study, workers=2, scheduler="local", store=tmp_path / "dask")
+    assert (pool.backend, dask.backend) == ("processes", "dask")
+    assert pool.done == dask.done == 4
+    assert _outputs(tmp_path / "pool") == _outputs(tmp_path / "dask")
+    a = gp.collect_study(study, store=tmp_path / "pool").to_xarray()
+    b = gp.collect_study(study, store=tmp_path / "dask").to_xarray()
+    assert a["displacement_m3_per_rev"].equals(b["displacement_m3_per_rev"])
+
+
+def test_a_failed_point_is_recorded_and_the_study_goes_on(tmp_path, capsys):
+    study = _write(tmp_path, "fail", """
+[set]
+"kinematics.angular_step" = "2 deg"
+[grid]
+"gears.profile_shift[0]" = [0.1, 2.5, 0.2]
+""")
+    assert main(["study", "run", str(study), "--workers", "1", "--json"]) == 0
+    run = json.loads(capsys.readouterr().out)
+    assert (run["done"], run["failed"]) == (2, 1)
+    assert main(["study", "status", str(study), "--json"]) == 0
+    status = json.loads(capsys.readouterr().out)
+    assert (status["done"], status["failed"], status["missing"]) == (2, 1, 0)
+    assert "pointed teeth" in status["errors"][0]["error"]
+    out = tmp_path / "fail.nc"
+    assert main(["study", "collect", str(study), "--out", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["files"] == [str(out)]
+    data = gp.load_result(out).to_xarray()
+    assert list(data["status"].values) == ["done", "failed", "done"]
+    displacement = data["displacement_m3_per_rev"].values
+    assert displacement[0] < displacement[2]           # more profile shift, more displacement
+    assert main(["study", "run", str(study), "--json"]) == 0                    # nothing to do
+    assert json.loads(capsys.readouterr().out)["run"] == 0
+
+
+def test_the_overhead_analysis_and_a_second_run_through_the_cli(tmp_path, capsys):
+    study = _write(tmp_path, "none", """
+[grid]
+"operating.speed" = { start = "1000 rpm", stop = "2000 rpm", num = 50 }
+""", analysis="none")
+    assert main(["study", "run", str(study), "--workers", "2", "--json"]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert (first["points"], first["run"], first["done"]) == (50, 50, 50)
+    assert main(["study", "run", str(study), "--fresh", "--workers", "1", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["run"] == 50
+
+
+@pytest.mark.parametrize(("argv", "words"), [
+    (["study", "run", "missing.toml"], "STUDY"),
+    (["study", "run", "{study}", "--workers", "0"], "--workers"),
+    (["study", "run", "{study}", "--scheduler", "http://x"], "--scheduler"),
+    (["study", "optimise", "{study}"], "no [optimise] table"),
+])
+def test_bad_study_commands_are_one_line_with_status_2(tmp_path, capsys, argv, words):
+    study = _write(tmp_path, "bad", "", analysis="none")
+    code = main([a.replace("{study}", str(study)) for a in argv])
+    err = capsys.readouterr().err
+    assert code == 2 and words in err and len(err.strip().splitlines()) == 1
