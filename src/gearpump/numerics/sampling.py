@@ -59,6 +59,11 @@ def _phi(z):
     return np.where(np.isfinite(z), out, 0.0)
 
 
+def _z_phi(z: float) -> float:
+    """Return z times the standard normal density at z, 0 at infinite z."""
+    return float(z * _phi(z)) if math.isfinite(z) else 0.0
+
+
 def _finite(field: str, value) -> float:
     try:
         out = float(value)
@@ -194,26 +199,25 @@ class Distribution:
             low, high = max(low, self.truncate[0]), min(high, self.truncate[1])
         return low, high
 
-    def _cut_standard(self) -> tuple[float, float, bool]:
-        """Return the standard scores of the cut ends, mirrored (z -> -z) when both lie above the median.
-
-        Mirroring keeps the tail probabilities small numbers, not 1 - small (a truncation far
-        in the upper tail keeps its digits).
-        """
+    def _cut_standard(self) -> tuple[float, float]:
+        """Return the standard scores of the cut ends [-] (normal and lognormal laws)."""
         low, high = self._cut()
-        z_low, z_high = float(self._standard(low)), float(self._standard(high))
-        if z_low > 0.0:
-            return -z_high, -z_low, True
-        return z_low, z_high, False
+        return float(self._standard(low)), float(self._standard(high))
 
     def _mass(self) -> float:
-        """Return the probability of the cut under the untruncated law [-]."""
+        r"""Return the probability of the cut under the untruncated law [-].
+
+        Far above the median it is taken from the upper tails, :math:`\Phi(-z_l) -
+        \Phi(-z_h)`, which keep their digits (``1 - small`` would not).
+        """
         low, high = self._cut()
         if not low < high:
             return 0.0
         if self.kind in ("uniform", "triangular"):
             return float(self._base_cdf(high) - self._base_cdf(low))
-        z_low, z_high, _ = self._cut_standard()
+        z_low, z_high = self._cut_standard()
+        if z_low > 0.0:
+            return float(_ndtr(-z_low) - _ndtr(-z_high))
         return float(_ndtr(z_high) - _ndtr(z_low))
 
     # --- the (truncated) law ----------------------------------------------------------------
@@ -237,12 +241,11 @@ class Distribution:
         if self.kind in ("uniform", "triangular"):
             f_low, f_high = self._base_cdf(low), self._base_cdf(high)
             out = (self._base_cdf(x) - f_low) / (f_high - f_low)
-        else:
-            z, z_low, z_high = self._standard(x), self._standard(low), self._standard(high)
-            if z_low > 0.0:        # upper tail: the survival function keeps the digits
-                out = (_ndtr(-z_low) - _ndtr(-z)) / (_ndtr(-z_low) - _ndtr(-z_high))
-            else:
-                out = (_ndtr(z) - _ndtr(z_low)) / (_ndtr(z_high) - _ndtr(z_low))
+        else:     # below the median from the lower tail, above it from the upper one
+            z, (z_low, z_high), mass = self._standard(x), self._cut_standard(), self._mass()
+            with np.errstate(invalid="ignore"):
+                out = np.where(z <= 0.0, (_ndtr(z) - _ndtr(z_low)) / mass,
+                               (_ndtr(-z_low) - _ndtr(-z)) / mass)
         return np.clip(out, 0.0, 1.0)
 
     def ppf(self, u: np.ndarray) -> np.ndarray:
@@ -267,14 +270,15 @@ class Distribution:
             f_low, f_high = self._base_cdf(low), self._base_cdf(high)
             x = self._base_ppf(f_low + u * (f_high - f_low))
         else:
-            z_low, z_high, mirrored = self._cut_standard()
-            p_low, p_high = _ndtr(z_low), _ndtr(z_high)
-            if mirrored:   # z = -ndtri(Phi(-z_low) - u (Phi(-z_low) - Phi(-z_high)))
-                z = -_ndtri(p_high - u * (p_high - p_low))
-            else:
-                z = _ndtri(p_low + u * (p_high - p_low))
+            # F(z) = Phi(z_l) + u m below the median; Phi(-z) = Phi(-z_h) + (1 - u) m above it
+            z_low, z_high = self._cut_standard()
+            mass = self._mass()
+            lower = _ndtr(z_low) + u * mass
+            upper = _ndtr(-z_high) + (1.0 - u) * mass
+            z = np.where(lower <= 0.5, _ndtri(np.minimum(lower, 0.5)), -_ndtri(np.minimum(upper, 0.5)))
             x = self._from_standard(z)
         x = np.clip(x, low, high)
+        x = np.where(u == 0.0, low, np.where(u == 1.0, high, x))     # the ends exactly
         if not np.all(np.isfinite(x)):
             raise DomainError("u", float(u[~np.isfinite(x)].flat[0]),
                               "must lie inside (0, 1): the law is unbounded there")
@@ -356,15 +360,17 @@ class Distribution:
             return 0.5 * (low + high), (high - low) / math.sqrt(12.0)
         if self.kind == "triangular":
             return self._triangular_moments(low, high)
-        z_low, z_high, mirrored = self._cut_standard()
-        if mirrored:
-            z_low, z_high = -z_high, -z_low
+        if self.truncate is None and self.kind == "normal":
+            return a, b
+        if self.truncate is None:          # lognormal: a e^(b^2/2), a e^(b^2/2) sqrt(e^(b^2) - 1)
+            return a * math.exp(0.5 * b * b), a * math.exp(0.5 * b * b) * math.sqrt(math.expm1(b * b))
+        z_low, z_high = self._cut_standard()
         mass = self._mass()
         if self.kind == "normal":
             # truncated normal (Johnson, Kotz & Balakrishnan, Continuous Univariate
             # Distributions vol. 1, 2nd ed., 1994, ch. 13 sec. 10.1)
             shift = float(_phi(z_low) - _phi(z_high)) / mass
-            spread = float(np.nan_to_num(z_low * _phi(z_low)) - np.nan_to_num(z_high * _phi(z_high)))
+            spread = _z_phi(z_low) - _z_phi(z_high)
             var = b * b * (1.0 + spread / mass - shift * shift)
             return a + b * shift, math.sqrt(max(var, 0.0))
 
