@@ -242,10 +242,9 @@ class Distribution:
             f_low, f_high = self._base_cdf(low), self._base_cdf(high)
             out = (self._base_cdf(x) - f_low) / (f_high - f_low)
         else:     # below the median from the lower tail, above it from the upper one
-            z, (z_low, z_high), mass = self._standard(x), self._cut_standard(), self._mass()
-            with np.errstate(invalid="ignore"):
-                out = np.where(z <= 0.0, (_ndtr(z) - _ndtr(z_low)) / mass,
-                               (_ndtr(-z_low) - _ndtr(-z)) / mass)
+            z, z_low, mass = self._standard(x), self._cut_standard()[0], self._mass()
+            out = np.where(z <= 0.0, (_ndtr(z) - _ndtr(z_low)) / mass,
+                           (_ndtr(-z_low) - _ndtr(-z)) / mass)
         return np.clip(out, 0.0, 1.0)
 
     def ppf(self, u: np.ndarray) -> np.ndarray:

@@ -107,6 +107,8 @@ def sensitivity_figure(indices: SobolIndices | MorrisIndices, output_name: str,
     matplotlib.figure.Figure
         The bar figure.
     """
+    if not isinstance(indices, (SobolIndices, MorrisIndices)):
+        raise DomainError("indices", type(indices).__name__, "must be SobolIndices or MorrisIndices")
     names = list(indices.names)
     x = np.arange(len(names))
     if isinstance(indices, SobolIndices):
@@ -131,7 +133,7 @@ def sensitivity_figure(indices: SobolIndices | MorrisIndices, output_name: str,
             ax2.set_yticks(x, names, fontsize=8)
             ax2.set_title("second order $S_{ij}$ [-]", fontsize=9)
             fig.colorbar(image, ax=ax2)
-    elif isinstance(indices, MorrisIndices):
+    else:
         fig, (ax, ax2) = new_figure(1, 2, figsize=(11, 4))
         shown = f" [{unit}]" if unit else ""
         ax.bar(x, indices.mu_star, 0.6, yerr=indices.mu_star_conf, capsize=3, color="tab:blue")
@@ -148,8 +150,6 @@ def sensitivity_figure(indices: SobolIndices | MorrisIndices, output_name: str,
         ax2.set_ylabel(f"σ{shown}")
         ax2.legend(fontsize=8)
         ax2.grid(True, alpha=0.3)
-    else:
-        raise DomainError("indices", type(indices).__name__, "must be SobolIndices or MorrisIndices")
     fig.tight_layout()
     return fig
 
