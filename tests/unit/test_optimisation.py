@@ -146,6 +146,9 @@ def test_best_is_the_front_member_nearest_the_utopia_point():
     # maximising the second objective is the same problem with its sign flipped
     flipped = _history([[a, -b] for a, b in values], ["minimise", "maximise"])
     assert flipped.best(weights=[1.0, 4.0]) == 2
+    # and the units of an objective do not matter (normalised on the front)
+    scaled = _history([[a, 1000.0 * b] for a, b in values], ["minimise", "minimise"])
+    assert scaled.best() == 1 and scaled.best(weights=[1.0, 4.0]) == 2
 
 
 def test_best_refuses_when_nothing_succeeded_and_bad_weights():
