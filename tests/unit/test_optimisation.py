@@ -351,6 +351,8 @@ def test_fresh_processes_with_other_hash_seeds_ask_the_same_points():
     (lambda: optimise([Bound("x", 0, 1)], [MIN], None, 0), "n_trials"),
     (lambda: optimise([Bound("x", 0, 1)], [MIN], None, 4, batch=0), "batch"),
     (lambda: optimise([Bound("x", 0, 1)], [MIN], None, 4, sampler="cmaes"), "sampler"),
+    (lambda: optimise([Bound("x", 0, 1)], [MIN], None, 4), "evaluate"),
+    (lambda: optimise([Bound("x", 0, 1)], [MIN], lambda ps: ps, 4, progress=3), "progress"),
     (lambda: optimise([Bound("x", 0, 1)], [MIN], lambda ps: [], 4), "evaluate"),
     (lambda: optimise([Bound("x", 0, 1)], [MIN], lambda ps: [[1.0, 2.0]] * len(ps), 4),
      "evaluate"),

@@ -345,7 +345,7 @@ def _row(result: object, n_objectives: int, index: int) -> np.ndarray | None:
     return row if np.all(np.isfinite(row)) else None
 
 
-def _check_arguments(bounds, objectives, n_trials, batch, seed, sampler):
+def _check_arguments(bounds, objectives, evaluate, n_trials, batch, seed, sampler, progress):
     if len(bounds) == 0:
         raise DomainError("bounds", [], "needs at least one parameter")
     for bound in bounds:
@@ -366,6 +366,10 @@ def _check_arguments(bounds, objectives, n_trials, batch, seed, sampler):
         raise DomainError("seed", seed, "must be a whole number in [0, 2^32)")
     if sampler not in SAMPLERS:
         raise DomainError("sampler", sampler, "must be one of " + ", ".join(SAMPLERS))
+    if not callable(evaluate):
+        raise DomainError("evaluate", evaluate, "must be a callable: evaluate(points) -> values")
+    if progress is not None and not callable(progress):
+        raise DomainError("progress", progress, "must be None or a callable progress(done, total)")
 
 
 def optimise(bounds: Sequence[Bound], objectives: Sequence[Objective],
@@ -417,7 +421,7 @@ def optimise(bounds: Sequence[Bound], objectives: Sequence[Objective],
         through unchanged.
     """
     bounds, objectives = tuple(bounds), tuple(objectives)
-    _check_arguments(bounds, objectives, n_trials, batch, seed, sampler)
+    _check_arguments(bounds, objectives, evaluate, n_trials, batch, seed, sampler, progress)
     import optuna
     from optuna.trial import TrialState
 
