@@ -186,6 +186,8 @@ def test_a_maximised_objective_is_maximised_and_keeps_its_sign():
     assert math.dist(history.parameters[best], centre) < 0.4
     assert np.all(history.values <= 0)                     # the user's sign, not optuna's
     assert history.values[best, 0] == history.values.max()
+    x, y = history.parameters[best]
+    assert history.point(best) == {"x": x, "y": y}
 
 
 def _zdt1_front_quality(sampler, seed, n_trials=320):
