@@ -80,6 +80,9 @@ nav:
       - Pressure loads: loads.md
       - Shaft torque and efficiency maps: torque.md
       - Micromotion and validation: micromotion.md
+      - Studies at scale: studies.md
+      - "Studies: sampling and sensitivity notes": _study_sampling_notes.md
+      - "Studies: optimisation notes": _study_optimisation_notes.md
       - Nomenclature: nomenclature.md
   - Engineering:
       - Robustness: robustness.md
@@ -90,3 +93,4 @@ nav:
       - Results: api/results.md
       - Pump input: api/pump-input.md
       - Errors: api/errors.md
+      - Studies: api/studies.md

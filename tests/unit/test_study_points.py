@@ -161,3 +161,12 @@ def test_the_store_keeps_each_record_once_and_exactly(tmp_path):
             with PointStore(tmp_path / "store").locked():
                 pass
     assert json.loads((tmp_path / "store" / "lock").read_text().strip() or "0") > 0
+
+
+@pytest.mark.parametrize(("name", "points"), [("relief_bridge", 44),
+                                              ("clearance_tolerance_mc", 200),
+                                              ("sobol_eta_v", 64 * 7)])
+def test_the_shipped_example_studies_load_and_expand(name, points):
+    study = load_study(ROOT / "examples" / "studies" / f"{name}.toml")
+    assert point_count(study) == points
+    assert len({p.key for p in expand_points(study)}) == points

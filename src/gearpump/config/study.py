@@ -159,7 +159,8 @@ class ParameterBound:
     low, high : float
         Bounds in the key's SI unit.
     step : float or None
-        A discrete step (values ``low + k step``), or None for a continuous variable.
+        A discrete step (values ``low + k step``) [SI unit of the key], or None for a
+        continuous variable.
     unit : str
         The key's SI unit.
     """
@@ -250,6 +251,8 @@ class StudyInput:
         The sampled keys.
     optimise : OptimiseSpec or None
         The optimisation problem.
+    raw : Mapping
+        The study file's tables as read (not compared).
     """
 
     name: str

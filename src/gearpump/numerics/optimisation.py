@@ -152,7 +152,7 @@ class Objective:
 
 
 def _as_minimisation(values: np.ndarray, senses: Sequence[str]) -> np.ndarray:
-    """The values with every maximised column negated (all columns then minimised)."""
+    """Return the values with every maximised column negated (all columns then minimised)."""
     signs = np.array([-1.0 if sense == "maximise" else 1.0 for sense in senses])
     return values * signs
 
@@ -255,7 +255,7 @@ class OptimisationHistory:
         return {name: float(v) for name, v in zip(self.names, self.parameters[index])}
 
     def best(self, weights: Sequence[float] | None = None) -> int:
-        """Return the index of the one trial to recommend.
+        r"""Return the index of the one trial to recommend.
 
         One objective: the first trial with the best value. Several: the front member closest
         to the utopia point after the objectives are normalised on the front, each to
@@ -312,7 +312,7 @@ def _silent_optuna(optuna):
 
 
 def _sampler(optuna, name: str, n_objectives: int, batch: int, seed: int):
-    """The seeded optuna sampler for ``name`` (``"auto"`` resolved by the objective count)."""
+    """Return the seeded optuna sampler for ``name`` (``"auto"`` by the objective count)."""
     if name == "auto":
         name = "tpe" if n_objectives == 1 else "nsga2"
     if name == "tpe":

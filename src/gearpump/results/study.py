@@ -109,8 +109,14 @@ class StudyResult(DatasetResult):
         ax.grid(alpha=0.3)
 
     def figures(self) -> dict:
-        """Return the study's figures by file stem: the outputs on the grid, the histograms of
-        a Monte Carlo sample, the sensitivity bars of a Sobol' or Morris design."""
+        """Return the study's figures by file stem.
+
+        Returns
+        -------
+        dict of str to Figure
+            The outputs on the grid, the histograms of a Monte Carlo sample, the sensitivity
+            bars of a Sobol' or Morris design.
+        """
         from gearpump.plotting import new_figure
         from gearpump.plotting import study as plots
 

@@ -46,7 +46,7 @@ class StudyStatus:
     errors: tuple = ()
 
     def to_dict(self) -> dict:
-        """The dict ``study status --json`` prints."""
+        """Return the dict ``study status --json`` prints."""
         return {"points": self.total, "done": self.done, "failed": self.failed,
                 "missing": self.missing, "store": self.store,
                 "errors": [{"point": p, "error": e} for p, e in self.errors]}

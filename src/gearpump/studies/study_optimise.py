@@ -34,8 +34,18 @@ def _over_cells(study: StudyInput) -> list[tuple]:
     return [tuple((axis.key, axis.values[i]) for axis, i in zip(axes, cell)) for cell in cells]
 
 
+def _typed(bound, value):
+    """Return a whole-number design variable (a tooth count on a step of 1) as an int."""
+    value = float(value)
+    if (not bound.unit and bound.step is not None and float(bound.step).is_integer()
+            and float(bound.low).is_integer() and value.is_integer()):
+        return int(value)
+    return value
+
+
 def _trial_points(study: StudyInput, pump, trial: int, params: dict) -> list[StudyPoint]:
-    design = tuple((key, float(value)) for key, value in params.items())
+    steps = {p.key: p for p in study.optimise.parameters}
+    design = tuple((key, _typed(steps[key], value)) for key, value in params.items())
     points = []
     for j, cell in enumerate(_over_cells(study)):
         updates = design + cell
