@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import gearpump as gp
@@ -87,6 +88,14 @@ seed = 3
     assert (pool.backend, dask.backend) == ("processes", "dask")
     assert pool.done == dask.done == 4
     assert _outputs(tmp_path / "pool") == _outputs(tmp_path / "dask")
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:                 # a running scheduler
+        remote = gp.run_study(study, workers=1, scheduler=cluster.scheduler_address,
+                              store=tmp_path / "remote")
+    assert remote.done == 4 and cluster.scheduler_address.startswith("tcp://")
+    assert _outputs(tmp_path / "remote") == _outputs(tmp_path / "pool")
     a = gp.collect_study(study, store=tmp_path / "pool").to_xarray()
     b = gp.collect_study(study, store=tmp_path / "dask").to_xarray()
     assert a["displacement_m3_per_rev"].equals(b["displacement_m3_per_rev"])
@@ -140,3 +149,105 @@ def test_bad_study_commands_are_one_line_with_status_2(tmp_path, capsys, argv, w
     code = main([a.replace("{study}", str(study)) for a in argv])
     err = capsys.readouterr().err
     assert code == 2 and words in err and len(err.strip().splitlines()) == 1
+
+
+def test_collect_lays_each_record_at_its_grid_point(tmp_path):
+    """Spur displacement is proportional to the facewidth: the ratio is constant along the
+    facewidth axis and grows with the profile shift along the other (a transposed or
+    mis-ordered layout breaks both)."""
+    study = gp.load_study(_write(tmp_path, "layout", """
+[set]
+"kinematics.angular_step" = "2 deg"
+[grid]
+"gears.facewidth" = ["6 mm", "7.5 mm", "9 mm"]
+"gears.profile_shift[0]" = [0.0, 0.2]
+"""))
+    gp.run_study(study, workers=1)
+    data = gp.collect_study(study).to_xarray()
+    assert data["status"].dims == ("gears.facewidth", "gears.profile_shift[0]")
+    per_width = data["displacement_m3_per_rev"] / data["gears.facewidth"]
+    assert float(per_width.std("gears.facewidth").max()) < 1e-12 * float(per_width.mean())
+    assert bool((per_width.isel({"gears.profile_shift[0]": 1})
+                 > per_width.isel({"gears.profile_shift[0]": 0})).all())
+    records = PointStore(tmp_path / "layout.store").records()
+    for i in range(3):
+        for j in range(2):
+            cell = data.isel({"gears.facewidth": i, "gears.profile_shift[0]": j})
+            assert float(cell["displacement_m3_per_rev"]) == \
+                records[str(cell["key"].values)]["outputs"]["displacement_m3_per_rev"]
+
+
+def test_monte_carlo_quantiles_and_sensitivity_indices_of_a_known_output(tmp_path):
+    """Displacement = k b for a spur pair: its quantiles are k times the facewidth's; the
+    speed does not change it, so its total Sobol' index and its Morris mu* are exactly 0."""
+    laws = """
+"gears.facewidth" = { dist = "uniform", low = "6 mm", high = "9 mm" }
+"operating.speed" = { dist = "uniform", low = "1000 rpm", high = "3000 rpm" }
+"""
+    mc = gp.load_study(_write(tmp_path, "mc", '[set]\n"kinematics.angular_step" = "2 deg"\n'
+                              '[sample]\nmethod = "random"\nn = 12\nseed = 4\n' + laws))
+    gp.run_study(mc, workers=1)
+    data = gp.collect_study(mc).to_xarray()
+    k = float((data["displacement_m3_per_rev"] / data["gears.facewidth"]).mean())
+    expected = np.quantile(data["gears.facewidth"].values, [0.01, 0.05, 0.25, 0.5, 0.75, 0.95,
+                                                            0.99]) * k
+    assert data["displacement_m3_per_rev_quantiles"].values == pytest.approx(expected, rel=1e-9)
+    assert float(data["displacement_m3_per_rev_std"]) == pytest.approx(
+        k * np.std(data["gears.facewidth"].values, ddof=1), rel=1e-9)
+    sobol = gp.load_study(_write(tmp_path, "sobol", '[set]\n"kinematics.angular_step" = '
+                                 '"2 deg"\n[sample]\nmethod = "sobol"\nn = 8\nseed = 4\n' + laws))
+    gp.run_study(sobol, workers=2)
+    result = gp.collect_study(sobol)
+    total = result.summary()["sobol_total"]["displacement_m3_per_rev"]
+    assert total["operating.speed"] == 0.0 and total["gears.facewidth"] > 0.9
+    assert set(result.figures()) == {"sobol_displacement_m3_per_rev"}
+    morris = gp.load_study(_write(tmp_path, "morris", '[set]\n"kinematics.angular_step" = '
+                                  '"2 deg"\n[sample]\nmethod = "morris"\nn = 3\nseed = 4\n' + laws))
+    gp.run_study(morris, workers=1)
+    mu_star = gp.collect_study(morris).summary()["morris_mu_star"]["displacement_m3_per_rev"]
+    assert mu_star["operating.speed"] == 0.0
+    # mu* of a linear output is |k| x the facewidth's support width (Morris scaling)
+    assert mu_star["gears.facewidth"] == pytest.approx(k * 3e-3, rel=1e-9)
+
+
+def test_an_optimisation_finds_the_bound_and_resumes_from_the_store(tmp_path, capsys):
+    study = _write(tmp_path, "opt", """
+[set]
+"kinematics.angular_step" = "2 deg"
+[optimise]
+trials = 8
+batch = 4
+seed = 2
+objectives = [{ output = "displacement_m3_per_rev", sense = "maximise", aggregate = "mean" }]
+[optimise.parameters]
+"gears.facewidth" = { low = "6 mm", high = "9 mm" }
+[optimise.over]
+"gears.profile_shift[0]" = [0.0, 0.3]
+""")
+    pumps = tmp_path / "pumps"
+    assert main(["study", "optimise", str(study), "--workers", "1", "--pumps", str(pumps),
+                 "--json"]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert (first["trials"], first["points_run"], first["points_reused"]) == (8, 16, 0)
+    best = first["best"]
+    trials = gp.optimise_study(gp.load_study(study)).to_xarray()       # all from the store
+    widths = trials["gears.facewidth"].values
+    assert np.all((widths >= 6e-3) & (widths <= 9e-3))
+    # the displacement grows with b: the best trial is the widest, and its objective the mean
+    # over the two speeds of the displacement, k b
+    assert best["parameters"]["gears.facewidth"] == widths.max()
+    ratio = trials["objective_displacement_m3_per_rev"].values / widths
+    assert np.ptp(ratio) < 1e-12 * ratio.mean()
+    records = PointStore(tmp_path / "opt.store").records()
+    shifts = {}
+    for record in records.values():
+        shifts.setdefault(record["coordinates"]["gears.profile_shift[0]"], []).append(
+            record["outputs"]["displacement_m3_per_rev"] / record["coordinates"]["gears.facewidth"])
+    mean_of_the_two = np.mean([np.mean(v) for v in shifts.values()])
+    assert ratio.mean() == pytest.approx(mean_of_the_two, rel=1e-12)      # aggregate = mean
+    shown = gp.load_pump(pumps / "best.toml")
+    assert shown.gears.facewidth == best["parameters"]["gears.facewidth"]
+    assert main(["study", "optimise", str(study), "--workers", "1", "--json"]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert (again["points_run"], again["points_reused"]) == (0, 16)
+    assert again["best"] == best

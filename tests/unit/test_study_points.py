@@ -165,8 +165,22 @@ def test_the_store_keeps_each_record_once_and_exactly(tmp_path):
 
 @pytest.mark.parametrize(("name", "points"), [("relief_bridge", 44),
                                               ("clearance_tolerance_mc", 200),
-                                              ("sobol_eta_v", 64 * 7)])
+                                              ("sobol_eta_v", 64 * 7),
+                                              ("batch20", 20 * 16)])
 def test_the_shipped_example_studies_load_and_expand(name, points):
     study = load_study(ROOT / "examples" / "studies" / f"{name}.toml")
     assert point_count(study) == points
     assert len({p.key for p in expand_points(study)}) == points
+
+
+def test_a_summary_splits_into_outputs_and_run_to_run_timings():
+    from gearpump.studies.study_points import flatten_summary
+
+    outputs, timing = flatten_summary({
+        "volumetric_efficiency": 0.98, "converged": True, "cavitation_model": "none",
+        "wall_time_s": 1.25, "files": ["a.nc"], "ripple_harmonics_pa": [3.0, 2.0],
+        "leakage_m3_s": {"tip_drive": 1e-7, "solve_time_s": 0.5}, "shape": [[1, 2], [3, 4]]})
+    assert outputs == {"volumetric_efficiency": 0.98, "converged": True,
+                       "cavitation_model": "none", "ripple_harmonics_pa": [3.0, 2.0],
+                       "leakage_m3_s.tip_drive": 1e-7, "shape": [[1, 2], [3, 4]]}
+    assert timing == {"wall_time_s": 1.25, "leakage_m3_s.solve_time_s": 0.5}

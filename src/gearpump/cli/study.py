@@ -3,6 +3,8 @@ swept or sampled, on a local pool or a Dask cluster, through a resumable result 
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from gearpump.cli.common import check_output_path, max_time, print_json, show_progress
 from gearpump.errors import InputError
 from gearpump.parallel import all_cores
@@ -97,7 +99,7 @@ def run_run(args) -> int:
     out = {"study": study.name, "points": report.total, "reused": report.reused,
            "run": report.executed, "done": report.done, "failed": report.failed,
            "backend": report.backend, "wall_time_s": report.wall_time_s,
-           "store": str(args.store or study.store)}
+           "store": str(Path(args.store).expanduser().resolve() if args.store else study.store)}
     if args.json:
         print_json(out)
         return 0

@@ -117,9 +117,9 @@ def sensitivity_figure(indices: SobolIndices | MorrisIndices, output_name: str,
                                squeeze=False)
         ax = axes[0, 0]
         ax.bar(x - 0.2, indices.first, 0.4, yerr=indices.first_conf, capsize=3,
-               color="tab:blue", label="first order $S_i$")
+               color="tab:blue", label="first order S_i")
         ax.bar(x + 0.2, indices.total, 0.4, yerr=indices.total_conf, capsize=3,
-               color="tab:orange", label="total $S_{Ti}$")
+               color="tab:orange", label="total S_Ti")
         ax.axhline(0.0, color="k", lw=0.8)
         ax.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
         ax.set_ylabel("Sobol' index [-]")
@@ -131,7 +131,7 @@ def sensitivity_figure(indices: SobolIndices | MorrisIndices, output_name: str,
             image = ax2.imshow(indices.second, cmap="viridis", vmin=0.0)
             ax2.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
             ax2.set_yticks(x, names, fontsize=8)
-            ax2.set_title("second order $S_{ij}$ [-]", fontsize=9)
+            ax2.set_title("second order S_ij [-]", fontsize=9)
             fig.colorbar(image, ax=ax2)
     else:
         fig, (ax, ax2) = new_figure(1, 2, figsize=(11, 4))

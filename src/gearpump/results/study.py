@@ -85,26 +85,32 @@ class StudyResult(DatasetResult):
         grid = [d for d in var.dims if d not in ("sample",) and not d.endswith("_index")]
         if "sample" in var.dims:
             var = var.median("sample", skipna=True)
+        yscale, ylabel = _axis_scale(ds[name])
         if not grid:
-            ax.plot(np.arange(var.size), np.ravel(var.values), "o")
+            ax.plot(np.arange(var.size), np.ravel(var.values) * yscale, "o")
             ax.set_xlabel("point")
         else:
             x = grid[0]
             scale, xlabel = _axis_scale(ds[x])
             if len(grid) == 1:
-                ax.plot(ds[x].values * scale, var.values, "o-")
+                ax.plot(ds[x].values * scale, var.values * yscale, "o-")
             else:
                 other = grid[1]
                 rest = [d for d in grid[2:]]
                 if rest:
                     var = var.isel({d: 0 for d in rest})
-                oscale, _ = _axis_scale(ds[other])
-                for value in ds[other].values:
-                    ax.plot(ds[x].values * scale, var.sel({other: value}).values, "o-",
-                            label=f"{other} = {value * oscale:.4g}")
+                oscale, olabel = _axis_scale(ds[other])
+                ounit = olabel.rsplit("[", 1)[-1].rstrip("]")
+                from matplotlib import colormaps
+
+                values = ds[other].values
+                colours = colormaps["viridis"](np.linspace(0.0, 0.9, len(values)))
+                for value, colour in zip(values, colours):
+                    ax.plot(ds[x].values * scale, var.sel({other: value}).values * yscale,
+                            "o-", color=colour, label=f"{other} = {value * oscale:.4g} {ounit}")
                 ax.legend(fontsize=7)
             ax.set_xlabel(xlabel)
-        ax.set_ylabel(f"{name} [{ds[name].attrs.get('units', '1')}]")
+        ax.set_ylabel(ylabel + (" (median over the sample)" if "sample" in ds[name].dims else ""))
         ax.set_title(ds.attrs.get("study", ""))
         ax.grid(alpha=0.3)
 
@@ -186,10 +192,11 @@ def _stem(name: str) -> str:
 
 
 def _axis_scale(coord: xr.DataArray) -> tuple[float, str]:
-    """Display scale and label of a coordinate (SI inside: rad/s shown in rpm, m in mm)."""
+    """Display scale and label of a variable (SI inside: rad/s shown in rpm, m in mm, Pa in bar)."""
     unit = coord.attrs.get("units", "1")
     shown = {"rad/s": (30 / math.pi, "rpm"), "m": (1e3, "mm"), "Pa": (1e-5, "bar"),
-             "Pa*s": (1e3, "mPa s"), "rad": (180 / math.pi, "deg")}.get(unit, (1.0, unit))
+             "Pa*s": (1e3, "mPa s"), "rad": (180 / math.pi, "deg"),
+             "m^3/s": (6e4, "L/min")}.get(unit, (1.0, unit))
     return shown[0], f"{coord.name} [{shown[1]}]"
 
 
