@@ -63,6 +63,7 @@ nav:
       - LP point, loads and micromotion: tutorials/lp_loads_micromotion.md
       - Clearance study with pump.replace: tutorials/clearance_study.md
       - Cavitation detection from measurement files: tutorials/cavitation_detection.md
+      - A study at scale (Monte Carlo, store, resume): tutorials/study_at_scale.md
   - Theory:
       - The pump file: pump-file.md
       - Gear-pair geometry: geometry.md

@@ -22,7 +22,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 TUTORIALS = ROOT / "docs" / "tutorials"
 TUTORIAL_NAMES = ("geometry_new_pump", "ch2_sweep_campbell", "lp_loads_micromotion",
-                  "clearance_study", "cavitation_detection")
+                  "clearance_study", "cavitation_detection", "study_at_scale")
 
 
 def run_tutorial(name: str, tmp_path_factory) -> dict:
@@ -181,6 +181,19 @@ def test_cavitation_detection_finds_the_known_onset(tutorial):
         assert s["lead_rpm"][ch] > 0
     assert ns["intensity_max"] > 10.0
     assert {p.name for p in ns["written"]} >= {"band_rms.png", "kurtogram.png", "intensity.png"}
+
+
+def test_study_at_scale_resumes_and_shows_the_leakage_trends(tutorial):
+    """The tutorial's claims: the second run computes nothing; every pump loses eta_v with
+    the pressure; eta_v falls with the lateral clearance (rank correlation below -0.6)."""
+    ns = tutorial("study_at_scale")
+    assert ns["first"].executed == 16 and ns["first"].failed == 0
+    assert (ns["second"].executed, ns["second"].reused) == (0, 16)
+    assert np.all(ns["high"] < ns["low"])
+    assert np.all((ns["high"] > 0.9) & (ns["high"] < 1.0))
+    assert ns["spearman"] < -0.6
+    assert set(ns["figures"]) == {"histograms", "grid_volumetric_efficiency",
+                                  "grid_peak_pressure_pa"}
 
 
 def test_mkdocs_build_strict(tmp_path):

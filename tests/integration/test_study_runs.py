@@ -136,6 +136,17 @@ def test_the_overhead_analysis_and_a_second_run_through_the_cli(tmp_path, capsys
     assert (first["points"], first["run"], first["done"]) == (50, 50, 50)
     assert main(["study", "run", str(study), "--fresh", "--workers", "1", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["run"] == 50
+    # the output the study file names is not one the analysis gives: one line, status 2
+    assert main(["study", "collect", str(study)]) == 2
+    err = capsys.readouterr().err
+    assert 'study.outputs = "displacement_m3_per_rev": is not an output' in err
+    budget = _write(tmp_path, "slow", '[set]\n"kinematics.angular_step" = "0.5 deg"\n[grid]\n'
+                    '"gears.facewidth" = { start = "6 mm", stop = "9 mm", num = 60 }\n')
+    assert main(["study", "run", str(budget), "--workers", "1", "--max-time", "2"]) == 2
+    assert "--max-time" in capsys.readouterr().err
+    assert main(["study", "status", str(budget), "--json"]) == 0
+    status = json.loads(capsys.readouterr().out)
+    assert 0 < status["missing"] < 60 and status["failed"] == 0   # the finished points stay
 
 
 @pytest.mark.parametrize(("argv", "words"), [

@@ -254,9 +254,11 @@ class OptimisationResult(DatasetResult):
         ds = self.dataset
         names = [o["output"] for o in self.objectives]
         values = np.column_stack([ds[f"objective_{n}"].values for n in names])
-        return pareto_figure(values, [o["sense"] for o in self.objectives], names,
+        shown = [f"{o['aggregate']} of {o['output']}" for o in self.objectives]
+        units = {s: ds[f"objective_{n}"].attrs.get("units", "1") for s, n in zip(shown, names)}
+        return pareto_figure(values, [o["sense"] for o in self.objectives], shown,
                              ds["on_front"].values.astype(bool),
-                             best=self.best if self.best >= 0 else None)
+                             best=self.best if self.best >= 0 else None, units=units)
 
     def _draw(self, ax, **kw) -> None:
         ds = self.dataset

@@ -178,10 +178,13 @@ def _numeric_outputs(study: StudyInput, data: xr.Dataset) -> list[str]:
     names = []
     for name in study.outputs:
         if name not in data:
-            available = [v for v in data.data_vars if v not in ("status", "error", "key")]
+            if not int(data.attrs.get("done", 0)):
+                raise InputError("study.outputs", name, "no point of the study is done yet; "
+                                 "run it first (gearpump study run)")
+            available = [v for v in data.data_vars
+                         if v not in ("status", "error", "key", "wall_time_s")]
             raise InputError("study.outputs", name, "is not an output of the analysis; it gives "
-                             + ", ".join(available[:40]) if available else
-                             "no point is done yet, so no output can be collected")
+                             + (", ".join(available[:40]) if available else "none"))
         if data[name].dtype.kind == "f" and data[name].dims == data["status"].dims:
             names.append(name)
     return names
