@@ -26,7 +26,6 @@ import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 from gearpump.batch.store import SHARD_SIZE, PointStore, write_record
 from gearpump.errors import InputError
@@ -263,18 +262,3 @@ def run_batch(func: Callable, tasks: Sequence[tuple[str, object]], store: PointS
     return BatchReport(total=len(tasks), reused=reused, done=bar.done, failed=bar.failed,
                        wall_time_s=time.perf_counter() - start, backend=backend)
 
-
-def store_path(path: str | Path) -> Path:
-    """Return ``path`` as an absolute folder path (a helper for the callers' refusals).
-
-    Parameters
-    ----------
-    path : str or Path
-        A folder.
-
-    Returns
-    -------
-    Path
-        Absolute.
-    """
-    return Path(path).expanduser().resolve()

@@ -93,6 +93,14 @@ def write_record(root: str | Path, record: dict) -> Path:
     return path
 
 
+def _shard_pairs(shard: Path) -> list[tuple[str, str]]:
+    """Return the (key, record JSON) pairs of one NetCDF shard."""
+    import xarray as xr
+
+    with xr.open_dataset(shard, engine="h5netcdf") as data:
+        return [(str(k), str(t)) for k, t in zip(data["key"].values, data["record"].values)]
+
+
 class PointStore:
     """A study's result store (see the module docstring for its layout).
 
@@ -156,14 +164,9 @@ class PointStore:
 
     def _load_shards(self) -> dict[str, str]:
         if self._shard_records is None:
-            import xarray as xr
-
             found: dict[str, str] = {}
             for shard in self._shard_files():
-                with xr.open_dataset(shard, engine="h5netcdf") as data:
-                    keys = [str(k) for k in data["key"].values]
-                    texts = [str(t) for t in data["record"].values]
-                found.update(zip(keys, texts))
+                found.update(_shard_pairs(shard))
             self._shard_records = found
         return self._shard_records
 
@@ -269,11 +272,7 @@ class PointStore:
                 path.unlink(missing_ok=True)
                 removed += 1
         for shard in self._shard_files():
-            import xarray as xr
-
-            with xr.open_dataset(shard, engine="h5netcdf") as data:
-                pairs = [(str(k), str(t)) for k, t in zip(data["key"].values,
-                                                          data["record"].values)]
+            pairs = _shard_pairs(shard)
             kept = [(k, t) for k, t in pairs if k not in keys]
             if len(kept) != len(pairs):
                 removed += len(pairs) - len(kept)

@@ -19,7 +19,8 @@ from gearpump.config.diagnostics import MISSING, first_input_error
 from gearpump.config.schema import PumpInput
 from gearpump.errors import InputError
 
-__all__ = ["MISSING", "apply_overrides", "load_pump_file", "pump_from_dict", "replace_si"]
+__all__ = ["MISSING", "apply_overrides", "load_pump_file", "pump_from_dict", "read_toml_file",
+           "replace_si"]
 
 
 
@@ -86,18 +87,43 @@ def load_pump_file(path: str | Path, overrides: Iterable[str] = ()) -> PumpInput
         for a malformed override; otherwise the dotted key of the first broken rule.
     """
     path = Path(path)
+    raw = read_toml_file(path, "FILE", "pump file")
+    return pump_from_dict(apply_overrides(raw, overrides), source=str(path))
+
+
+def read_toml_file(path: Path, key: str, what: str) -> dict:
+    """Read a UTF-8 TOML file; every failure is one InputError on ``key``.
+
+    Parameters
+    ----------
+    path : Path
+        The file.
+    key : str
+        The name the refusal shows (``"FILE"``, ``"STUDY"``).
+    what : str
+        What the file should be, for the refusal of a directory (``"pump file"``).
+
+    Returns
+    -------
+    dict
+        The parsed tables.
+
+    Raises
+    ------
+    InputError
+        A missing file, a directory, text that is not UTF-8, a read error or bad TOML.
+    """
     try:
         text = path.read_bytes().decode("utf-8-sig")
     except FileNotFoundError:
-        raise InputError("FILE", str(path), "no such file") from None
+        raise InputError(key, str(path), "no such file") from None
     except IsADirectoryError:
-        raise InputError("FILE", str(path), "is a directory, not a pump file") from None
+        raise InputError(key, str(path), f"is a directory, not a {what}") from None
     except UnicodeDecodeError:
-        raise InputError("FILE", str(path), "is not UTF-8 text") from None
+        raise InputError(key, str(path), "is not UTF-8 text") from None
     except OSError as error:
-        raise InputError("FILE", str(path), f"cannot be read: {error.strerror}") from None
-    raw = _parse_toml(text, "FILE", str(path))
-    return pump_from_dict(apply_overrides(raw, overrides), source=str(path))
+        raise InputError(key, str(path), f"cannot be read: {error.strerror}") from None
+    return _parse_toml(text, key, str(path))
 
 
 def pump_from_dict(raw: Mapping, source: str = "<dict>") -> PumpInput:

@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from gearpump.config.diagnostics import _field_at, _unit_in
-from gearpump.config.loader import _parse_toml
+from gearpump.config.loader import read_toml_file
 from gearpump.config.schema import PumpInput
 from gearpump.config.units import describe_unit, parse_quantity
 from gearpump.errors import InputError
@@ -671,15 +671,5 @@ def load_study(path: str | Path) -> StudyInput:
         first broken rule.
     """
     path = Path(path)
-    try:
-        text = path.read_bytes().decode("utf-8-sig")
-    except FileNotFoundError:
-        raise InputError("STUDY", str(path), "no such file") from None
-    except IsADirectoryError:
-        raise InputError("STUDY", str(path), "is a directory, not a study file") from None
-    except UnicodeDecodeError:
-        raise InputError("STUDY", str(path), "is not UTF-8 text") from None
-    except OSError as error:
-        raise InputError("STUDY", str(path), f"cannot be read: {error.strerror}") from None
-    return study_from_dict(_parse_toml(text, "STUDY", str(path)), path)
+    return study_from_dict(read_toml_file(path, "STUDY", "study file"), path)
 
