@@ -78,4 +78,4 @@ print(f"every pump loses eta_v with pressure: {bool(np.all(high < low))}; "
       f"rank correlation of eta_v with the lateral clearance: {spearman:.2f}")
 figures = result.figures()
 print(sorted(figures))
-figures["histograms"]
+figures["grid_volumetric_efficiency"]

@@ -192,8 +192,7 @@ def test_study_at_scale_resumes_and_shows_the_leakage_trends(tutorial):
     assert np.all(ns["high"] < ns["low"])
     assert np.all((ns["high"] > 0.9) & (ns["high"] < 1.0))
     assert ns["spearman"] < -0.6
-    assert set(ns["figures"]) == {"histograms", "grid_volumetric_efficiency",
-                                  "grid_peak_pressure_pa"}
+    assert set(ns["figures"]) == {"grid_volumetric_efficiency", "grid_peak_pressure_pa"}
 
 
 def test_mkdocs_build_strict(tmp_path):

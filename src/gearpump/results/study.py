@@ -74,7 +74,12 @@ class StudyResult(DatasetResult):
 
     # ------------------------------------------------------------------ figures
     def _draw(self, ax, output: str | None = None, **kw) -> None:
-        """One output against the first grid key (a line per value of the second key)."""
+        """Draw one output against the first grid key, a line per value of the second key.
+
+        With a sample as well: its median and its 5-95 % band.
+        """
+        from matplotlib import colormaps
+
         ds = self.dataset
         names = [n for n in self.outputs if n in ds and ds[n].dtype.kind == "f"]
         if not names:
@@ -82,8 +87,11 @@ class StudyResult(DatasetResult):
             return
         name = output or names[0]
         var = ds[name].where(ds["status"] == "done")
-        grid = [d for d in var.dims if d not in ("sample",) and not d.endswith("_index")]
+        grid = [d for d in var.dims if d != "sample" and not d.endswith("_index")]
+        band = None
         if "sample" in var.dims:
+            band = (var.quantile(0.05, "sample", skipna=True).drop_vars("quantile"),
+                    var.quantile(0.95, "sample", skipna=True).drop_vars("quantile"))
             var = var.median("sample", skipna=True)
         yscale, ylabel = _axis_scale(ds[name])
         if not grid:
@@ -92,25 +100,26 @@ class StudyResult(DatasetResult):
         else:
             x = grid[0]
             scale, xlabel = _axis_scale(ds[x])
-            if len(grid) == 1:
-                ax.plot(ds[x].values * scale, var.values * yscale, "o-")
-            else:
-                other = grid[1]
-                rest = [d for d in grid[2:]]
-                if rest:
-                    var = var.isel({d: 0 for d in rest})
-                oscale, olabel = _axis_scale(ds[other])
-                ounit = olabel.rsplit("[", 1)[-1].rstrip("]")
-                from matplotlib import colormaps
-
-                values = ds[other].values
-                colours = colormaps["viridis"](np.linspace(0.0, 0.9, len(values)))
-                for value, colour in zip(values, colours):
-                    ax.plot(ds[x].values * scale, var.sel({other: value}).values * yscale,
-                            "o-", color=colour, label=f"{other} = {value * oscale:.4g} {ounit}")
+            rest = {d: 0 for d in grid[2:]}
+            other = grid[1] if len(grid) > 1 else None
+            values = ds[other].values if other else [None]
+            colours = colormaps["viridis"](np.linspace(0.0, 0.9, len(values)))
+            oscale, olabel = _axis_scale(ds[other]) if other else (1.0, "")
+            ounit = olabel.rsplit("[", 1)[-1].rstrip("]")
+            for value, colour in zip(values, colours):
+                where = {**rest, **({other: ds[other].values.tolist().index(value)}
+                                    if other else {})}
+                label = f"{other} = {value * oscale:.4g} {ounit}" if other else None
+                ax.plot(ds[x].values * scale, var.isel(where).values * yscale, "o-",
+                        color=colour, label=label)
+                if band is not None:
+                    ax.fill_between(ds[x].values * scale, band[0].isel(where).values * yscale,
+                                    band[1].isel(where).values * yscale, color=colour,
+                                    alpha=0.15, linewidth=0)
+            if other:
                 ax.legend(fontsize=7)
             ax.set_xlabel(xlabel)
-        ax.set_ylabel(ylabel + (" (median over the sample)" if "sample" in ds[name].dims else ""))
+        ax.set_ylabel(ylabel + (" (sample median, 5-95 % band)" if band is not None else ""))
         ax.set_title(ds.attrs.get("study", ""))
         ax.grid(alpha=0.3)
 
@@ -120,8 +129,9 @@ class StudyResult(DatasetResult):
         Returns
         -------
         dict of str to Figure
-            The outputs on the grid, the histograms of a Monte Carlo sample, the sensitivity
-            bars of a Sobol' or Morris design.
+            The outputs on the grid (with a sample: its median and 5-95 % band), the
+            histograms of a Monte Carlo sample without a grid, the sensitivity bars of a
+            Sobol' or Morris design.
         """
         from gearpump.plotting import new_figure
         from gearpump.plotting import study as plots
@@ -137,7 +147,7 @@ class StudyResult(DatasetResult):
                 fig.tight_layout()
                 figures[f"grid_{_stem(name)}"] = fig
         method = ds.attrs.get("sample_method", "")
-        if method in ("random", "lhs", "sobol_sequence") and names:
+        if method in ("random", "lhs", "sobol_sequence") and names and not grid:
             samples = {n: ds[n].where(ds["status"] == "done").values.ravel() for n in names}
             quantiles = {n: self.summary()["outputs"].get(n, {}).get("quantiles") for n in names}
             units = {n: ds[n].attrs.get("units", "1") for n in names}
