@@ -262,3 +262,29 @@ objectives = [{ output = "displacement_m3_per_rev", sense = "maximise", aggregat
     again = json.loads(capsys.readouterr().out)
     assert (again["points_run"], again["points_reused"]) == (0, 16)
     assert again["best"] == best
+
+
+@pytest.mark.parametrize(("analysis", "pump", "options", "output", "low", "high"), [
+    ("modal", "ch2_table1.toml", "", "natural_frequencies_hz", 1.0, 1e6),
+    ("dynamics", "ch2_table1.toml", "", "mesh_force_rms_n", 0.0, 1e6),
+    ("loads", "ch3_table6.toml", '[options]\nmethod = "PM1"\n', "method", None, None),
+    ("map", "ch3_table6.toml", '[options]\nspeeds = ["1500 rpm"]\noutlet_pressures = '
+     '["21 bar"]\n', "volumetric_efficiency", 0.9, 1.0),
+])
+def test_each_analysis_runs_as_a_study_point(tmp_path, analysis, pump, options, output, low,
+                                             high):
+    path = tmp_path / f"{analysis}.toml"
+    path.write_text(f'[study]\nname = "{analysis}"\npump = "{ROOT / "examples" / pump}"\n'
+                    f'analysis = "{analysis}"\n[set]\n"kinematics.angular_step" = "2 deg"\n'
+                    + options)
+    study = gp.load_study(path)
+    report = gp.run_study(study, workers=1)
+    records = PointStore(study.store).records()
+    (record,) = records.values()
+    assert report.done == 1, record.get("error")
+    value = record["outputs"][output]
+    if low is None:
+        assert value == "PM1"
+    else:
+        value = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
+        assert np.all((value > low) & (value < high)), value

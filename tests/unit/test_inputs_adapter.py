@@ -199,7 +199,10 @@ def test_every_field_the_core_names_has_a_name_at_the_edge():
     assert {"backlash", "tip_diameter", "addendum_coefficient", "profile_shift", "pair",
             "angular_step", "max_cycles", "periodic_tolerance", "max_time",
             "masses"} <= fields                                   # the scan sees them
-    assert fields - set(PUMP_KEYS) - set(CLI_FLAGS) == set()
+    from gearpump.studies.study_points import STUDY_KEYS
+
+    # the designs, indices and optimiser of studies (numerics) are named by study-file keys
+    assert fields - set(PUMP_KEYS) - set(CLI_FLAGS) - set(STUDY_KEYS) == set()
 
 
 # ----------------------------------------------------------------------------- the inputs

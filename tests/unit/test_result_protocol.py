@@ -40,6 +40,20 @@ def _detection(folder):
     return gp.detect_cavitation(folder / "wav" / "campaign.toml")
 
 
+def _studies(folder):
+    """A 2-point geometry grid collected, and a 4-trial optimisation of it."""
+    path = folder / "study.toml"
+    path.write_text(f'[study]\nname = "protocol"\npump = "{LP_PUMP}"\nanalysis = "geometry"\n'
+                    'outputs = ["displacement_m3_per_rev"]\n[set]\n'
+                    '"kinematics.angular_step" = "2 deg"\n[grid]\n'
+                    '"gears.facewidth" = ["7 mm", "8 mm"]\n[optimise]\ntrials = 4\nbatch = 2\n'
+                    'objectives = [{ output = "displacement_m3_per_rev", sense = "maximise" }]\n'
+                    '[optimise.parameters]\n"gears.facewidth" = { low = "7 mm", high = "8 mm" }\n')
+    study = gp.load_study(path)
+    gp.run_study(study)
+    return gp.collect_study(study), gp.optimise_study(study)
+
+
 @pytest.fixture(scope="module")
 def results(cache, tmp_path_factory):
     pump = gp.load_pump(LP_PUMP, [COARSE])
@@ -64,6 +78,7 @@ def results(cache, tmp_path_factory):
             pump.replace({"oil.cavitation_model": "equilibrium"}), speeds_rpm=[1500.0, 3000.0]),
         "CavitationDetectionResult": _detection(tmp_path_factory.mktemp("campaign")),
     }
+    out["StudyResult"], out["OptimisationResult"] = _studies(tmp_path_factory.mktemp("study"))
     return out
 
 

@@ -260,7 +260,11 @@ def analyse(study: StudyInput, data: xr.Dataset) -> xr.Dataset:
     if study.sample is None or not names:
         return data
     if study.sample.method in ("sobol", "morris"):
-        return _sensitivity(study, data, names)
+        from gearpump.studies.inputs import edge_keys
+        from gearpump.studies.study_points import STUDY_KEYS
+
+        with edge_keys(STUDY_KEYS):
+            return _sensitivity(study, data, names)
     for name in names:
         done = data[name].where(data["status"] == "done")
         q = done.quantile(list(QUANTILES), dim="sample", skipna=True)

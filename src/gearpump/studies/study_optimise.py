@@ -129,7 +129,10 @@ def optimise_study(study: StudyInput, workers: int = 1, scheduler: str | None = 
         bar.update(len(batch))
         return values
 
-    with target.locked():
+    from gearpump.studies.inputs import edge_keys
+    from gearpump.studies.study_points import STUDY_KEYS
+
+    with target.locked(), edge_keys(STUDY_KEYS):
         try:
             history = optimise(bounds, objectives, evaluate, n_trials=spec.trials,
                                batch=spec.batch, seed=spec.seed, sampler=spec.sampler)

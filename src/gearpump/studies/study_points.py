@@ -30,11 +30,26 @@ from gearpump.config.schema import PumpInput
 from gearpump.config.study import StudyInput, sample_rows
 from gearpump.errors import InputError
 
-__all__ = ["StudyPoint", "apply_updates", "design_rows", "evaluate_point", "expand_points",
+__all__ = ["STUDY_KEYS", "StudyPoint", "apply_updates", "design_rows", "evaluate_point", "expand_points",
            "flatten_summary", "point_key", "value_at"]
 
 #: version of the hashed payload's layout (bump it when the payload changes shape)
 KEY_FORMAT = 1
+
+#: argument of the numerics' designs, indices and optimiser -> the study-file key behind it
+#: (their refusals are shown under these names; tests/unit/test_inputs_adapter.py checks that
+#: every field a core refusal names has one here or in ``studies.inputs``)
+STUDY_KEYS: dict[str, str] = {
+    **dict.fromkeys(("a", "b", "c", "kind", "truncate", "distributions", "names", "u",
+                     "unit_points_or_points"), "sample"),
+    "n": "sample.n", "seed": "sample.seed", "levels": "sample.levels",
+    "second_order": "sample.second_order", "method": "sample.method",
+    **dict.fromkeys(("bounds", "name", "low", "high", "step"), "optimise.parameters"),
+    **dict.fromkeys(("objectives", "sense", "senses", "weights"), "optimise.objectives"),
+    "sampler": "optimise.sampler",
+    **dict.fromkeys(("evaluate", "progress"), "optimise"),
+    **dict.fromkeys(("outputs", "values", "probabilities"), "study.outputs"),
+}
 
 _INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
 
@@ -197,16 +212,19 @@ def design_rows(study: StudyInput) -> np.ndarray:
         One row per sample, one column per sampled key (file order).
     """
     from gearpump.numerics import sampling
+    from gearpump.studies.inputs import edge_keys
 
     spec = study.sample
     laws = [p.distribution for p in spec.parameters]
-    if spec.method == "sobol":
-        rows = sampling.saltelli_points(spec.n, laws, spec.seed, second_order=spec.second_order)
-    elif spec.method == "morris":
-        rows = sampling.morris_points(spec.n, laws, spec.seed, levels=spec.levels)
-    else:
-        method = "sobol" if spec.method == "sobol_sequence" else spec.method
-        rows = sampling.sample_points(method, spec.n, laws, spec.seed)
+    with edge_keys(STUDY_KEYS):
+        if spec.method == "sobol":
+            rows = sampling.saltelli_points(spec.n, laws, spec.seed,
+                                            second_order=spec.second_order)
+        elif spec.method == "morris":
+            rows = sampling.morris_points(spec.n, laws, spec.seed, levels=spec.levels)
+        else:
+            method = "sobol" if spec.method == "sobol_sequence" else spec.method
+            rows = sampling.sample_points(method, spec.n, laws, spec.seed)
     rows = np.asarray(rows, dtype=float)
     if rows.shape != (sample_rows(spec), len(laws)):
         raise RuntimeError(f"the {spec.method} design has shape {rows.shape}, not "
