@@ -82,6 +82,7 @@ nav:
       - Shaft torque and efficiency maps: torque.md
       - Micromotion and validation: micromotion.md
       - Studies at scale: studies.md
+      - The design explorer: explorer.md
       - "Studies: sampling and sensitivity notes": _study_sampling_notes.md
       - "Studies: optimisation notes": _study_optimisation_notes.md
       - Nomenclature: nomenclature.md

@@ -32,7 +32,7 @@ LAYERS = (
     ("results", ("results",)),
     ("studies", ("studies",)),
     ("facade", ("", "api", "api_study")),  # gearpump/__init__.py, api.py, api_study.py: the API
-    ("cli", ("cli",)),
+    ("cli", ("cli", "explorer")),
 )
 
 #: known upward imports: each one a debt for the next round, with its reason. Keep it short.

@@ -17,13 +17,16 @@ pump file: it refuses with a :class:`~gearpump.errors.DomainError` naming its ow
 from __future__ import annotations
 
 import contextlib
+from typing import TYPE_CHECKING
 
 from gearpump.config.schema import GearsInput, PumpInput
-from gearpump.dynamics.model import DynamicModel, DynamicsInputs
 from gearpump.errors import DomainError, InputError
-from gearpump.geometry.gear_pair import GearPair, build_gear_pair
-from gearpump.loads.analytical import TrappedPressureLaw
-from gearpump.lp.cache import TableInputs
+
+if TYPE_CHECKING:   # imported where used: a geometry run needs neither dynamics nor LP tables
+    from gearpump.dynamics.model import DynamicModel, DynamicsInputs
+    from gearpump.geometry.gear_pair import GearPair
+    from gearpump.loads.analytical import TrappedPressureLaw
+    from gearpump.lp.cache import TableInputs
 
 #: the arguments of build_gear_pair, each a key of [gears] of the same name
 GEAR_FIELDS = ("teeth", "normal_module", "normal_pressure_angle", "facewidth", "helix_angle",
@@ -126,6 +129,8 @@ def gear_pair(gears: GearsInput) -> GearPair:
     GearPair
         The derived, checked geometry.
     """
+    from gearpump.geometry.gear_pair import build_gear_pair
+
     return build_gear_pair(**gear_pair_arguments(gears))
 
 
@@ -144,6 +149,8 @@ def table_inputs(pump: PumpInput) -> TableInputs:
     TableInputs
         Port angles [rad], angular step [rad] and flank points.
     """
+    from gearpump.lp.cache import TableInputs
+
     return TableInputs(outlet_port_angle=pump.casing.outlet_port_angle,
                        inlet_port_angle=pump.casing.inlet_port_angle,
                        angular_step=pump.kinematics.angular_step,
@@ -170,6 +177,8 @@ def dynamics_inputs(pump: PumpInput) -> DynamicsInputs:
     """
     d = pump.dynamics
     values = {name: getattr(d, name) for name in _DYNAMICS_SECTION_FIELDS}
+    from gearpump.dynamics.model import DynamicsInputs
+
     return DynamicsInputs(**values, drag=(d.drag_a1, d.drag_a2, d.drag_a3),
                           outlet_port_angle=pump.casing.outlet_port_angle,
                           axial_slices=pump.kinematics.axial_slices,
@@ -193,6 +202,8 @@ def dynamic_model(pump: PumpInput, n_table: int = 1024) -> DynamicModel:
     DynamicModel
         The model; refusals name pump-file keys.
     """
+    from gearpump.dynamics.model import DynamicModel
+
     return DynamicModel(dynamics_inputs(pump), gear_pair(pump.gears), n_table=n_table)
 
 
@@ -222,6 +233,8 @@ def trapped_law(pump: PumpInput, case: str | None = None,
     InputError
         Field ``case_key``: an unknown case.
     """
+    from gearpump.loads.analytical import TrappedPressureLaw
+
     if case is None:
         case, case_key = pump.dynamics.trapped_pressure, "dynamics.trapped_pressure"
     if case == "none":
