@@ -37,6 +37,8 @@ _EXPORTS = {
                     "gearpump.api"),
     **dict.fromkeys(("load_study", "run_study", "study_status", "collect_study",
                      "optimise_study", "write_best_pumps"), "gearpump.api_study"),
+    "build_report": "gearpump.api_report",
+    "ReportDocument": "gearpump.report.build",
     "StudyResult": "gearpump.results.study",
     "OptimisationResult": "gearpump.results.study",
     "PumpInput": "gearpump.config.schema",
@@ -66,7 +68,8 @@ __all__ = [
     "run_efficiency", "run_map", "EfficiencyMapResult", "run_cavitation_sweep",
     "CavitationSweepResult", "detect_cavitation", "synthesize_campaign",
     "CavitationDetectionResult", "load_study", "run_study", "study_status", "collect_study",
-    "optimise_study", "write_best_pumps", "StudyResult", "OptimisationResult",
+    "optimise_study", "write_best_pumps", "StudyResult", "OptimisationResult", "build_report",
+    "ReportDocument",
 ]
 
 if TYPE_CHECKING:
@@ -89,6 +92,7 @@ if TYPE_CHECKING:
         run_validation,
         synthesize_campaign,
     )
+    from gearpump.api_report import build_report
     from gearpump.api_study import (
         collect_study,
         load_study,
@@ -99,6 +103,7 @@ if TYPE_CHECKING:
     )
     from gearpump.config.schema import PumpInput
     from gearpump.errors import BudgetError, ConvergenceError, InputError
+    from gearpump.report.build import ReportDocument
     from gearpump.results.bearing import BearingResult
     from gearpump.results.cavitation import CavitationSweepResult
     from gearpump.results.detection import CavitationDetectionResult

@@ -30,8 +30,8 @@ LAYERS = (
     ("physics", ("fluid", "bearings", "loads", "dynamics", "lp", "detection")),
     ("plotting", ("plotting",)),
     ("results", ("results",)),
-    ("studies", ("studies",)),
-    ("facade", ("", "api", "api_study")),  # gearpump/__init__.py, api.py, api_study.py: the API
+    ("studies", ("studies", "report")),
+    ("facade", ("", "api", "api_study", "api_report")),  # gearpump/__init__.py, api.py, api_study.py: the API
     ("cli", ("cli",)),
 )
 

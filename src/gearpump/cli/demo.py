@@ -123,6 +123,21 @@ def _map_section(out: Path, overrides) -> list[str]:
     return lines + [f"- file: `{Path(p).name}`" for p in files] + [""]
 
 
+def write_demo_report(out: Path, overrides) -> Path:
+    """Write ``out/index.html``: the HTML report of the LP example pump (geometry, lp, loads)."""
+    from gearpump.api import load_pump
+    from gearpump.report.build import build_report
+
+    pump = load_pump(example_path(DEMO_LP_PUMP), overrides=overrides)
+    command = "gearpump demo" + "".join(f" --set {o}" for o in overrides)
+    doc = build_report(pump, analyses=("geometry", "lp", "loads"), command=command,
+                       workers=all_cores())
+    path = doc.save(out / "index.html")
+    print(f"{pump.pump.name}: HTML report with {doc.figure_count} figures in "
+          f"{doc.wall_time_s:.1f} s")
+    return path
+
+
 def register(subparsers):
     p = subparsers.add_parser("demo", help="run the example pumps and write a report folder")
     p.add_argument("--out", default="gearpump-report", metavar="DIR",
@@ -167,6 +182,9 @@ def run(args) -> int:
     lines += _dynamics_section(out, args.overrides)
     lines += _lp_section(out, args.overrides)
     lines += _map_section(out, args.overrides)
+    report = write_demo_report(out, args.overrides)
+    lines += ["## HTML report", "", f"- file: `{report.name}` (geometry, LP model and loads of "
+              f"{DEMO_LP_PUMP}, figures embedded)", ""]
     write_text_atomic(out / "report.md", "\n".join(lines) + "\n")
     print(f"report written to {out.resolve()}")
     return 0

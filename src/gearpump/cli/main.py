@@ -24,12 +24,13 @@ from gearpump.cli import bearing, check, demo, dynamics, fit_drag, geometry, loa
 from gearpump.cli import cavitation as cavitation_command
 from gearpump.cli import detect as detect_command
 from gearpump.cli import map as map_command
+from gearpump.cli import report as report_command
 from gearpump.cli import study as study_command
 from gearpump.cli.common import max_time
 from gearpump.errors import InputError, abbreviate
 
 SUBCOMMANDS = (check, geometry, modal, dynamics, fit_drag, lp, loads, bearing, validate, map_command,
-               cavitation_command, detect_command, study_command, demo)
+               cavitation_command, detect_command, study_command, report_command, demo)
 
 
 class OneLineParser(argparse.ArgumentParser):
