@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from gearpump._version import __version__
-from gearpump.errors import InputError
-from gearpump.report.units import convert, input_unit, summary_table
+from gearpump.errors import BudgetError, InputError
+from gearpump.report.units import convert, format_number, input_unit, summary_table, summary_unit
 
 #: every analysis a report can show, in the order of its sections
 ANALYSES = ("geometry", "modal", "dynamics", "lp", "loads", "map")
@@ -150,8 +150,6 @@ def pump_hash(pump) -> str:
 def _rows(model, location: tuple, root) -> list[tuple[str, str, str]]:
     """Key / value / unit rows of a section of the pump (sub-tables inline, dotted keys)."""
     from pydantic import BaseModel
-
-    from gearpump.report.units import format_number
 
     rows = []
     for name in type(model).model_fields:
@@ -302,28 +300,35 @@ def check_analyses(analyses) -> tuple[str, ...]:
 
 
 def _study_section(study) -> Section:
-    from gearpump.results.study import StudyResult  # noqa: F401  (the type collected)
-    from gearpump.studies.study import collect_study
+    """The study's counts (always) and, when a point is done, its collected table and figures."""
+    from gearpump.studies.study import collect_study, study_status
 
-    section = Section("section-study", f"{TITLES['study']}: {study.study.name}")
+    section = Section("section-study", f"{TITLES['study']}: {study.name} ({study.analysis})",
+                      sources=["docs/studies.md: the store, Monte Carlo quantiles, Sobol' and "
+                               "Morris indices"])
+    status = study_status(study)
+    section.tables.append(("points", [("points", str(status.total), "-"),
+                                      ("done", str(status.done), "-"),
+                                      ("failed", str(status.failed), "-"),
+                                      ("missing", str(status.missing), "-")]))
+    if status.missing:
+        section.notes.append(f"{status.missing} of {status.total} points are missing (not run "
+                             "by the report; gearpump study run computes them)")
+    for label, error in status.errors[:5]:
+        section.notes.append(f"failed: {label}: {error}")
+    if not status.done:
+        return section
     result = collect_study(study)
-    s = result.summary()
-    section.tables.append(("points", [(k, str(s[k]), "-") for k in
-                                      ("points", "done", "failed", "missing")]))
-    if s["missing"]:
-        section.notes.append(f"{s['missing']} of {s['points']} points are missing (not run "
-                             "by the report; `gearpump study run` computes them)")
     rows = []
-    for name, entry in s.get("outputs", {}).items():
+    for name, entry in result.summary().get("outputs", {}).items():
+        label, unit, factor = summary_unit(name)
         for stat in ("mean", "min", "max"):
             if stat in entry:
-                rows.append((f"{name} {stat}", f"{entry[stat]:.6g}", entry.get("units", "1")))
+                rows.append((f"{label} {stat}", format_number(convert(entry[stat], factor)), unit))
     if rows:
-        section.tables.append(("outputs of the done points (SI)", rows))
+        section.tables.append(("outputs of the done points", rows))
     for stem, fig in result.figures().items():
-        section.figures.append((f"study figure {stem}", figure_png(fig)))
-    section.sources.append("docs/studies.md: the store, Monte Carlo quantiles, Sobol' and "
-                           "Morris indices")
+        section.figures.append((f"study figure {stem.replace('_', ' ')}", figure_png(fig)))
     return section
 
 
@@ -372,8 +377,11 @@ def build_report(pump, analyses=None, study=None, progress: bool = False, comman
         try:
             with edge_keys(PUMP_KEYS):
                 getattr(runner, name)(section)
+        except BudgetError:
+            raise                        # --max-time: the standing refusal, not a box
         except InputError as exc:
-            section.error = exc.one_line()
+            name = "" if type(exc) is InputError else f"{type(exc).__name__}: "
+            section.error = name + exc.one_line()
         except Exception as exc:  # noqa: BLE001 - a failed analysis is shown, not raised
             section.error = f"{type(exc).__name__}: {exc}"
         section.wall_time_s = time.perf_counter() - t0
