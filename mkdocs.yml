@@ -84,6 +84,7 @@ nav:
       - Studies at scale: studies.md
       - "Studies: sampling and sensitivity notes": _study_sampling_notes.md
       - "Studies: optimisation notes": _study_optimisation_notes.md
+      - The HTML report: report.md
       - Nomenclature: nomenclature.md
   - Engineering:
       - Robustness: robustness.md
@@ -95,3 +96,4 @@ nav:
       - Pump input: api/pump-input.md
       - Errors: api/errors.md
       - Studies: api/studies.md
+      - Report: api/report.md

@@ -156,6 +156,8 @@ def test_the_hash_follows_the_inputs_not_the_path(pump, tmp_path):
     copy.parent.mkdir()
     copy.write_text(CH3.read_text())
     assert pump_hash(gp.load_pump(copy, overrides=[STEP])) == base
+    metres = gp.load_pump(CH3, overrides=[STEP, 'gears.facewidth="0.0074973 m"'])
+    assert pump_hash(metres) == base                 # the value, not how its unit was written
 
 
 def test_values_are_escaped(pump):
