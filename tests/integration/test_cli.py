@@ -171,9 +171,12 @@ def test_demo_writes_a_report(capsys, tmp_path):
     assert str(folder.resolve()) in out
     for name in ("report.md", "ch2_table1_kinematics.nc", "ch3_table6_geometry.json",
                  "ch2_table1_gear_pair.png", "ch3_table6_gear_pair_kinematics.png",
-                 "ch3_lp.nc", "ch3_lp_pressures.png", "industrial_map.nc", "industrial_map.png"):
+                 "ch3_lp.nc", "ch3_lp_pressures.png", "industrial_map.nc", "industrial_map.png",
+                 "index.html"):
         assert (folder / name).stat().st_size > 0, name
     assert "volumetric efficiency" in (folder / "report.md").read_text()
+    assert "section-lp" in (folder / "index.html").read_text()
+    assert "HTML report with 5 figures" in out
     assert "## Efficiency map: Industrial 8 cm^3/rev" in (folder / "report.md").read_text()
     data = json.loads((folder / "ch3_table6_geometry.json").read_text())
     assert data["displacement_m3_per_rev"] == pytest.approx(8.1e-7, rel=5e-3)
