@@ -85,6 +85,7 @@ nav:
       - The design explorer: explorer.md
       - "Studies: sampling and sensitivity notes": _study_sampling_notes.md
       - "Studies: optimisation notes": _study_optimisation_notes.md
+      - The HTML report: report.md
       - Nomenclature: nomenclature.md
   - Engineering:
       - Robustness: robustness.md
@@ -96,3 +97,4 @@ nav:
       - Pump input: api/pump-input.md
       - Errors: api/errors.md
       - Studies: api/studies.md
+      - Report: api/report.md
