@@ -113,3 +113,15 @@ def test_two_designs_side_by_side(page):
     _edit(page, FACEWIDTH.format(d="B"), "5 mm", design="B")
     assert _displacement(page, "B") == pytest.approx(_displacement(page, "A") * 0.5, rel=1e-4)
     assert re.search(r"design B", page.locator("#design-B h2").inner_text())
+
+
+def test_the_design_report_downloads_as_one_page(page, tmp_path):
+    with page.expect_download(timeout=300_000) as download:
+        page.click("#design-A .download-report")
+    path = tmp_path / "report.html"
+    download.value.save_as(path)
+    text = path.read_text(encoding="utf-8")
+    assert text.startswith("<!doctype html>") or text.lower().startswith("<!doctype html>")
+    assert text.count('class="figure"') >= 4 and "http://" not in text and "https://" not in text
+    # the edited design, not the file: its inputs table shows the 10 mm facewidth
+    assert '<td>facewidth</td><td class="num">10</td><td>mm</td>' in text
