@@ -89,6 +89,14 @@ def test_an_lp_point_runs_in_the_background_and_shows_its_pressures(page, tmp_pa
 
 
 def test_the_downloaded_pump_file_loads_back_with_the_edits(page, tmp_path):
+    for selector, text in ((FACEWIDTH, "10 mm"), (STEP, "2 deg")):
+        if page.locator(selector.format(d="A")).input_value() != text:
+            _edit(page, selector.format(d="A"), text)
+    field = page.locator(FACEWIDTH.format(d="A"))
+    field.fill("-3 mm")                                   # refused: must not reach the file
+    field.press("Enter")
+    page.wait_for_function("() => document.getElementById('error-A-gears.facewidth')"
+                           ".textContent.length > 0")
     with page.expect_download() as download:
         page.click("#design-A .download-pump")
     path = tmp_path / "edited.toml"
@@ -116,6 +124,9 @@ def test_two_designs_side_by_side(page):
 
 
 def test_the_design_report_downloads_as_one_page(page, tmp_path):
+    for selector, text in ((FACEWIDTH, "10 mm"), (STEP, "2 deg")):
+        if page.locator(selector.format(d="A")).input_value() != text:
+            _edit(page, selector.format(d="A"), text)
     with page.expect_download(timeout=300_000) as download:
         page.click("#design-A .download-report")
     path = tmp_path / "report.html"
