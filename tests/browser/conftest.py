@@ -26,8 +26,9 @@ def chromium_path() -> str | None:
     return shutil.which("chromium") or shutil.which("chromium-browser")
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def browser():
+    """Chromium for one test module (its Playwright driver, a child process, ends with it)."""
     path = chromium_path()
     if path is None:
         pytest.skip("no Chromium: install Debian's chromium package (apt-get install chromium) "

@@ -31,11 +31,11 @@ def serve(pump_path, host: str = "127.0.0.1", port: int = 8765, ready=None) -> N
 
     design = Design.from_file(pump_path)
     app = make_app(design)
+    sock = _bound_socket(host, port)           # a port in use is refused before any loop runs
 
     async def main():
         from tornado.httpserver import HTTPServer
 
-        sock = _bound_socket(host, port)
         server = HTTPServer(app)
         server.add_sockets([sock])
         bound = sock.getsockname()[1]
@@ -50,7 +50,26 @@ def serve(pump_path, host: str = "127.0.0.1", port: int = 8765, ready=None) -> N
             server.stop()
             app.settings["explorer"].jobs.shutdown()
 
-    asyncio.run(main())
+    try:
+        asyncio.get_running_loop()
+    except RuntimeError:                       # the usual case: no loop in this thread
+        asyncio.run(main())
+        return
+    import threading  # called from a running loop (a notebook)
+
+    failure = []
+
+    def run_elsewhere():
+        try:
+            asyncio.run(main())
+        except BaseException as exc:  # shown in the caller's thread
+            failure.append(exc)
+
+    thread = threading.Thread(target=run_elsewhere, name="gearpump-explorer", daemon=True)
+    thread.start()
+    thread.join()
+    if failure:
+        raise failure[0]
 
 
 def _bound_socket(host: str, port: int):
