@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from gearpump.config.schema import PumpInput
+from gearpump.report.units import summary_unit
 
 __all__ = ["ANALYSES", "PREVIEW_STEP", "analysis_payload", "preview_payload", "summary_rows"]
 
@@ -31,10 +32,6 @@ PREVIEW_STEP = math.radians(2.0)
 #: speeds of the quick dynamics sweep, as fractions of the pump's speed [-]
 SWEEP_FRACTIONS = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5)
 
-_UNITS = (("_m3_per_rev", "m^3/rev", 1e6, "cm^3/rev"), ("_m3_s", "m^3/s", 6e4, "L/min"),
-          ("_pa", "Pa", 1e-5, "bar"), ("_hz", "Hz", 1.0, "Hz"), ("_nm", "N m", 1.0, "N m"),
-          ("_n", "N", 1.0, "N"), ("_m", "m", 1e3, "mm"), ("_rpm", "rpm", 1.0, "rpm"),
-          ("_s", "s", 1.0, "s"), ("_deg", "deg", 1.0, "deg"), ("_k", "K", 1.0, "K"))
 
 
 def _png(fig, dpi: int = 80) -> str:
@@ -66,11 +63,7 @@ def summary_rows(summary: dict, limit: int = 40) -> list[dict]:
             continue
         if not math.isfinite(float(value)):
             continue
-        scale, unit = 1.0, "-"
-        for suffix, _, factor, shown in _UNITS:
-            if name.endswith(suffix):
-                scale, unit = factor, shown
-                break
+        _, unit, scale = summary_unit(name)          # the report's display units
         rows.append({"name": name, "value": f"{float(value) * scale:.6g}", "unit": unit,
                      "si": float(value)})
         if len(rows) >= limit:
